@@ -12,10 +12,15 @@ import importlib
 import sys
 
 from . import __version__
+from .errors import InputError
 
 COMMANDS = [
     "potential",
     "ph",
+    "deck",
+    "run",
+    "analyze",
+    "figure",
     "demo",
 ]
 
@@ -44,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except UserError as exc:
+    except (UserError, InputError) as exc:
         print(f"epd {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

@@ -1,0 +1,1 @@
+"""Physics core: pure, vectorised numpy functions in SI units (see docs/architecture.md)."""
