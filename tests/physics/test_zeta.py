@@ -1,0 +1,47 @@
+import numpy as np
+import pytest
+
+from epd.errors import InputError
+from epd.physics.zeta import ZetaCurve
+
+
+def test_default_curve_matches_paper_fig1_description():
+    z = ZetaCurve.default()
+    assert z.iep_pH == pytest.approx(6.3, abs=1e-9)
+    assert z(4.0) == pytest.approx(0.035, abs=1e-12)  # Table I
+    assert np.all((z(np.linspace(2, 5, 20)) >= 0.030 - 1e-12) & (z(np.linspace(2, 5, 20)) <= 0.036 + 1e-12))
+    assert z(8.0) == pytest.approx(-0.012, abs=1e-12)
+
+
+def test_monotone_interpolation_and_constant_extrapolation():
+    z = ZetaCurve.default()
+    ph = np.linspace(0, 14, 2001)
+    vals = z(ph)
+    assert np.all(np.diff(vals) <= 1e-15)  # no overshoot: the data decrease monotonically
+    assert vals[0] == z.zeta_V[0] and vals[-1] == z.zeta_V[-1]
+
+
+def test_user_csv(tmp_path):
+    p = tmp_path / "my.csv"
+    p.write_text("# mine\npH,zeta_mV\n3,50\n9,-50\n")
+    z = ZetaCurve.from_csv(p)
+    assert z.iep_pH == pytest.approx(6.0, abs=1e-9)
+    assert z(1.0) == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("text, field", [
+    ("pH,zeta\n3,50\n9,-50\n", "header"),
+    ("pH,zeta_mV\n3,50\n2,-50\n", "zeta_curve.pH"),
+    ("pH,zeta_mV\n3,500\n9,-50\n", "zeta_curve.zeta_mV"),
+    ("pH,zeta_mV\n3,abc\n9,-50\n", "data"),
+])
+def test_bad_csv_names_the_problem(tmp_path, text, field):
+    p = tmp_path / "bad.csv"
+    p.write_text(text)
+    with pytest.raises(InputError, match=field):
+        ZetaCurve.from_csv(p)
+
+
+def test_missing_file():
+    with pytest.raises(InputError, match="zeta_curve"):
+        ZetaCurve.from_csv("/nonexistent.csv")

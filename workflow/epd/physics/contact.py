@@ -1,0 +1,62 @@
+"""Hertz contact and the time-step stability limits it imposes.
+
+With real ZrO2 stiffness (E = 205 GPa) the overdamped limit gamma/k is about 1e-12 s,
+so seconds of deposition need contact softening (a smaller effective modulus), which the
+scene sets explicitly and the deck reports.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+
+
+def effective_modulus(young1_Pa, poisson1, young2_Pa=None, poisson2=None):
+    """Hertz effective modulus E* = 1 / ((1-nu1^2)/E1 + (1-nu2^2)/E2) in Pa.
+
+    With only one material given, both bodies are of it. ``young2_Pa = inf`` is a rigid wall.
+    """
+    if young2_Pa is None:
+        young2_Pa, poisson2 = young1_Pa, poisson1
+    inv = (1.0 - np.asarray(poisson1) ** 2) / np.asarray(young1_Pa, dtype=float)
+    inv = inv + np.where(np.isinf(young2_Pa), 0.0, (1.0 - np.asarray(poisson2) ** 2) / np.where(np.isinf(young2_Pa), 1.0, young2_Pa))
+    return 1.0 / inv
+
+
+def effective_radius(a1, a2=np.inf):
+    """Hertz effective radius R* = a1 a2/(a1 + a2) in m; a2 = inf for a flat wall gives a1."""
+    a1 = np.asarray(a1, dtype=float)
+    a2 = np.asarray(a2, dtype=float)
+    return np.where(np.isinf(a2), a1, a1 * a2 / np.where(np.isinf(a2), 1.0, a1 + a2))
+
+
+def hertz_force(overlap, E_star, R_star):
+    """Hertz normal force (N): F = (4/3) E* sqrt(R*) delta^{3/2}; zero for delta <= 0."""
+    d = np.maximum(np.asarray(overlap, dtype=float), 0.0)
+    return (4.0 / 3.0) * E_star * np.sqrt(R_star) * d**1.5
+
+
+def hertz_stiffness(overlap, E_star, R_star):
+    """Hertz tangent stiffness dF/d delta = 2 E* sqrt(R* delta) (N/m)."""
+    d = np.maximum(np.asarray(overlap, dtype=float), 0.0)
+    return 2.0 * E_star * np.sqrt(R_star * d)
+
+
+def hertz_overlap_for_force(force, E_star, R_star):
+    """Overlap (m) at which the Hertz force equals ``force`` (N >= 0): inverse of hertz_force."""
+    f = np.asarray(force, dtype=float)
+    if np.any(f < 0):
+        raise InputError("force", f, "must be >= 0 N")
+    return (3.0 * f / (4.0 * E_star * np.sqrt(R_star))) ** (2.0 / 3.0)
+
+
+def overdamped_dt_limit(gamma, stiffness):
+    """Stability limit of the overdamped (Brownian) Euler step for a spring: dt < gamma/k (s)."""
+    return np.asarray(gamma, dtype=float) / np.asarray(stiffness, dtype=float)
+
+
+def inertial_dt_limits(mass, stiffness, gamma):
+    """Inertial step limits (s): (sqrt(m/k), the oscillator limit; 2m/gamma, explicit drag stability)."""
+    m = np.asarray(mass, dtype=float)
+    return np.sqrt(m / np.asarray(stiffness, dtype=float)), 2.0 * m / np.asarray(gamma, dtype=float)

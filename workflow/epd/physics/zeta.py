@@ -1,0 +1,90 @@
+"""Zeta potential as a function of pH, read from data (paper Fig. 1).
+
+The curve is data, not code: a CSV of (pH, zeta_mV) points, interpolated monotonically
+(PCHIP, no overshoot between points) and held constant outside the data.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+from ..errors import InputError
+
+POTENTIALS_DIR = Path(__file__).resolve().parents[3] / "potentials"
+DEFAULT_ZETA_CSV = POTENTIALS_DIR / "zeta_ZrO2_paper_fig1.csv"
+
+
+@dataclass(frozen=True)
+class ZetaCurve:
+    """zeta(pH) in volts from tabulated points.
+
+    Parameters
+    ----------
+    pH : increasing array of pH values (at least 2)
+    zeta_V : zeta potential at those pH, V
+    source : where the points came from (for reports)
+    """
+
+    pH: np.ndarray
+    zeta_V: np.ndarray
+    source: str = "inline"
+    _interp: PchipInterpolator = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        ph = np.asarray(self.pH, dtype=float)
+        z = np.asarray(self.zeta_V, dtype=float)
+        if ph.ndim != 1 or ph.size < 2 or ph.shape != z.shape:
+            raise InputError("zeta_curve", f"{ph.size} points", "at least 2 (pH, zeta) pairs of equal length")
+        if not np.all(np.diff(ph) > 0):
+            raise InputError("zeta_curve.pH", ph.tolist(), "strictly increasing pH values")
+        if not (np.all(np.isfinite(z)) and np.all(np.abs(z) <= 0.3)):
+            raise InputError("zeta_curve.zeta_mV", (z * 1e3).tolist(), "finite values within +-300 mV")
+        object.__setattr__(self, "pH", ph)
+        object.__setattr__(self, "zeta_V", z)
+        object.__setattr__(self, "_interp", PchipInterpolator(ph, z, extrapolate=False))
+
+    @classmethod
+    def from_csv(cls, path) -> "ZetaCurve":
+        """Read a CSV with header ``pH,zeta_mV`` (lines starting with # are comments)."""
+        path = Path(path)
+        if not path.is_file():
+            raise InputError("zeta_curve", str(path), "an existing CSV file with columns pH,zeta_mV")
+        with path.open(newline="") as fh:
+            rows = [r for r in csv.reader(line for line in fh if line.strip() and not line.lstrip().startswith("#"))]
+        header, data = rows[0], rows[1:]
+        if [h.strip() for h in header] != ["pH", "zeta_mV"]:
+            raise InputError(f"{path}: header", ",".join(header), "exactly 'pH,zeta_mV'")
+        try:
+            arr = np.array([[float(a), float(b)] for a, b in data])
+        except ValueError as exc:
+            raise InputError(f"{path}: data", str(exc), "numbers in both columns") from None
+        return cls(arr[:, 0], arr[:, 1] * 1e-3, source=str(path))
+
+    @classmethod
+    def default(cls) -> "ZetaCurve":
+        """The paper's ZrO2 curve (potentials/zeta_ZrO2_paper_fig1.csv)."""
+        return cls.from_csv(DEFAULT_ZETA_CSV)
+
+    def __call__(self, pH):
+        """zeta in V at the given pH (array); constant outside the tabulated range."""
+        ph = np.clip(np.asarray(pH, dtype=float), self.pH[0], self.pH[-1])
+        return self._interp(ph)
+
+    @property
+    def iep_pH(self) -> float | None:
+        """Isoelectric point (pH where zeta = 0), None if the curve never changes sign."""
+        from scipy.optimize import brentq
+
+        z = self.zeta_V
+        idx = np.nonzero(np.sign(z[:-1]) * np.sign(z[1:]) <= 0)[0]
+        if idx.size == 0:
+            return None
+        i = int(idx[0])
+        if z[i] == 0.0:
+            return float(self.pH[i])
+        return float(brentq(lambda p: float(self(p)), self.pH[i], self.pH[i + 1], xtol=1e-12))

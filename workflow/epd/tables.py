@@ -1,0 +1,260 @@
+"""Writer of LAMMPS ``pair_style table`` files with error-controlled resolution.
+
+How LAMMPS uses a table (pair_table.cpp, style ``linear``): when a file section is written
+with ``RSQ lo hi`` spacing, ``N`` equal to the pair style's N and ``hi`` equal to the pair
+cutoff, LAMMPS uses the file values directly (no spline): energy and F/r on N points evenly
+spaced in r^2, linearly interpolated in r^2. This module writes exactly that and emulates the
+interpolation to *measure* the worst relative force error between knots against the analytic
+function, increasing N until the requested tolerance is met.
+
+Two scales. The DLVO force varies on the scale of h_min (0.4 nm) near contact and of 1/kappa
+and the secondary minimum (tens of nm) further out; one uniform grid in r^2 fine enough for
+the first is wasteful for the second. A table can therefore be split at ``r_split`` into a
+*near* segment and a *far* segment that LAMMPS sums through ``pair_style hybrid/overlay``
+(two ``table`` sub-styles, each with its own N):
+
+    far(r)  = F(r)              for r >= r_split,  F(r_split) (constant)  for r < r_split
+    near(r) = F(r) - F(r_split) for r <  r_split,  absent beyond its cutoff r_split
+
+so near + far = F everywhere, both are continuous, and energies follow the same split
+(the far energy continues linearly below r_split). Energies are shifted so that E(r_cut) = 0.
+
+Units: the functions passed in and the numbers written are in whatever units the caller
+uses (the deck converts to LAMMPS ``micro`` units before calling).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+
+ForceFn = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class TableSegment:
+    """One ``pair_style table linear N`` section: N knots evenly spaced in r^2 on [r_inner, r_cut]."""
+
+    r_inner: float
+    r_cut: float
+    n: int
+    energy: np.ndarray  # at the knots
+    force: np.ndarray  # at the knots (not divided by r)
+
+    @property
+    def r(self) -> np.ndarray:
+        return knots(self.r_inner, self.r_cut, self.n)
+
+    def interpolate(self, r) -> tuple[np.ndarray, np.ndarray]:
+        """Energy and force as LAMMPS computes them (linear in r^2 of E and F/r); 0 beyond r_cut."""
+        r = np.asarray(r, dtype=float)
+        rk = self.r
+        rsq_k = rk**2
+        inner_sq = self.r_inner**2
+        delta = (self.r_cut**2 - inner_sq) / (self.n - 1)
+        rsq = r**2
+        inside = (rsq < self.r_cut**2) & (r >= self.r_inner)
+        x = np.where(inside, (rsq - inner_sq) / delta, 0.0)
+        i = np.clip(x.astype(int), 0, self.n - 2)
+        frac = (rsq - rsq_k[i]) / delta
+        f_over_r = self.force / rk
+        e = self.energy[i] + frac * (self.energy[i + 1] - self.energy[i])
+        fr = f_over_r[i] + frac * (f_over_r[i + 1] - f_over_r[i])
+        return np.where(inside, e, 0.0), np.where(inside, fr * r, 0.0)
+
+
+def knots(r_inner: float, r_cut: float, n: int) -> np.ndarray:
+    """Knot distances LAMMPS computes for ``N n RSQ r_inner r_cut``."""
+    i = np.arange(n)
+    return np.sqrt(r_inner**2 + i * (r_cut**2 - r_inner**2) / (n - 1))
+
+
+@dataclass(frozen=True)
+class PairTable:
+    """A tabulated pair interaction: one or two segments (near, far), their errors."""
+
+    keyword: str
+    segments: tuple[TableSegment, ...]
+    max_rel_force_error: float
+    force_floor: float
+    r_split: float | None = None
+
+    def interpolate(self, r) -> tuple[np.ndarray, np.ndarray]:
+        """Energy and force LAMMPS applies at r (sum over segments)."""
+        e = np.zeros_like(np.asarray(r, dtype=float))
+        f = np.zeros_like(e)
+        for seg in self.segments:
+            de, df = seg.interpolate(r)
+            e = e + de
+            f = f + df
+        return e, f
+
+
+@dataclass
+class PairSpec:
+    """What to tabulate: analytic force and energy of one type pair, on [r_inner, r_cut]."""
+
+    keyword: str
+    force: ForceFn
+    energy: ForceFn
+    r_inner: float
+    r_cut: float
+    r_split: float | None = None
+    force_floor: float | None = None  # |F| below this counts as absolute error vs the floor
+    r_kink: float | None = None  # where F has a kink (e.g. contact + h_min): made a knot of the near segment
+
+
+def _check_keyword(keyword: str) -> None:
+    if not keyword or not all(c.isalnum() or c in "_-" for c in keyword):
+        raise InputError("table keyword", keyword, "letters, digits, '_' and '-' only")
+
+
+def _split_functions(spec: PairSpec):
+    """Force/energy of the far and near parts (see module docstring); energies shifted to E(r_cut)=0."""
+    e_cut = float(spec.energy(np.array([spec.r_cut]))[0])
+    if spec.r_split is None:
+        return [(spec.r_inner, spec.r_cut, spec.r_kink, spec.force, lambda r: spec.energy(r) - e_cut)]
+    rs = spec.r_split
+    f_s = float(spec.force(np.array([rs]))[0])
+    e_s = float(spec.energy(np.array([rs]))[0])
+
+    def far_force(r):
+        r = np.asarray(r, dtype=float)
+        return np.where(r >= rs, spec.force(np.maximum(r, rs)), f_s)
+
+    def far_energy(r):
+        r = np.asarray(r, dtype=float)
+        return np.where(r >= rs, spec.energy(np.maximum(r, rs)), e_s + f_s * (rs - r)) - e_cut
+
+    def near_force(r):
+        r = np.asarray(r, dtype=float)
+        return spec.force(np.minimum(r, rs)) - f_s
+
+    def near_energy(r):
+        r = np.asarray(r, dtype=float)
+        rc = np.minimum(r, rs)
+        return spec.energy(rc) - (e_s + f_s * (rs - rc))
+
+    # far's kink is r_split itself; near's is the caller's (the h_min hold)
+    return [(spec.r_inner, rs, spec.r_kink, near_force, near_energy),
+            (spec.r_inner, spec.r_cut, rs, far_force, far_energy)]
+
+
+def aligned_inner(r_inner: float, r_cut: float, n: int, r_align: float | None) -> float:
+    """Inner distance <= r_inner such that r_align is a knot of ``N n RSQ inner r_cut``.
+
+    Linear interpolation is then exact across a kink of F at r_align (both sides smooth).
+    """
+    if r_align is None or not (r_inner < r_align < r_cut):
+        return r_inner
+    rho = (r_align**2 - r_inner**2) / (r_cut**2 - r_align**2)
+    m = min(n - 2, int(np.ceil(rho * (n - 1) / (1.0 + rho) - 1e-12)))
+    delta = (r_cut**2 - r_align**2) / (n - 1 - m)
+    return float(np.sqrt(max(r_align**2 - m * delta, 0.0)))
+
+
+def _segment(r_inner, r_cut, r_align, n, force_fn, energy_fn) -> TableSegment:
+    r_inner = aligned_inner(r_inner, r_cut, n, r_align)
+    rk = knots(r_inner, r_cut, n)
+    return TableSegment(float(r_inner), float(r_cut), int(n), np.asarray(energy_fn(rk), float), np.asarray(force_fn(rk), float))
+
+
+def _probe_points(r_inner, r_cut, n) -> np.ndarray:
+    """Points between knots (quarter, half, three-quarter of each r^2 interval) and the knots."""
+    rsq = r_inner**2 + np.arange(n - 1)[:, None] * ((r_cut**2 - r_inner**2) / (n - 1)) + \
+        np.array([0.0, 0.25, 0.5, 0.75])[None, :] * ((r_cut**2 - r_inner**2) / (n - 1))
+    return np.sqrt(rsq.ravel())
+
+
+def _floor(spec: PairSpec) -> float:
+    if spec.force_floor is not None:
+        return float(spec.force_floor)
+    r = np.linspace(spec.r_inner, spec.r_cut, 4001)
+    return 1e-6 * float(np.max(np.abs(spec.force(r))))
+
+
+def measure_error(spec: PairSpec, segments: Sequence[TableSegment], floor: float) -> float:
+    """Worst |F_table - F| / max(|F|, floor) over points between every segment's knots."""
+    probes = np.unique(np.concatenate([_probe_points(s.r_inner, s.r_cut, s.n) for s in segments]))
+    # the segments' inner ends may lie below spec.r_inner (knot alignment); measure on spec's range
+    probes = probes[(probes >= spec.r_inner) & (probes < spec.r_cut)]
+    f_exact = spec.force(probes)
+    f_tab = np.zeros_like(probes)
+    for s in segments:
+        f_tab = f_tab + s.interpolate(probes)[1]
+    return float(np.max(np.abs(f_tab - f_exact) / np.maximum(np.abs(f_exact), floor)))
+
+
+def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int = 101,
+                   n_max: int = 100_001) -> tuple[list[PairTable], list[int]]:
+    """Tabulate several pairs that share one pair style: a common N per segment level.
+
+    Returns the tables and the N of each segment level ([N] or [N_near, N_far]); N grows by
+    factors of 1.5 from n_min until every table meets ``rel_tol`` (worst relative force error
+    between knots, |F| floored at each spec's force_floor). Raises InputError naming the
+    tolerance when n_max points are not enough.
+    """
+    if not (0 < rel_tol < 1):
+        raise InputError("numerics.table_tolerance", rel_tol, "between 0 and 1 (e.g. 1e-3)")
+    if not specs:
+        return [], []
+    levels = {1 if s.r_split is None else 2 for s in specs}
+    if len(levels) != 1:
+        raise InputError("r_split", "mixed", "either every pair of one pair style is split or none")
+    n_levels = levels.pop()
+    for s in specs:
+        _check_keyword(s.keyword)
+        if not (0 < s.r_inner < s.r_cut) or (s.r_split is not None and not (s.r_inner < s.r_split < s.r_cut)):
+            raise InputError(f"table {s.keyword}: r range", (s.r_inner, s.r_split, s.r_cut), "0 < r_inner < r_split < r_cut")
+    floors = [_floor(s) for s in specs]
+    parts = [_split_functions(s) for s in specs]
+    # Each level's N is found on its own: error of the level with the other level exact.
+    n_level = []
+    for lev in range(n_levels):
+        n = n_min
+        while True:
+            worst = 0.0
+            for s, p, fl in zip(specs, parts, floors, strict=True):
+                r0, r1, ra, ff, ee = p[lev]
+                seg = _segment(r0, r1, ra, n, ff, ee)
+                probes = _probe_points(seg.r_inner, r1, n)
+                probes = probes[(probes >= r0) & (probes < r1)]
+                err = np.abs(seg.interpolate(probes)[1] - ff(probes)) / np.maximum(np.abs(s.force(probes)), fl)
+                worst = max(worst, float(np.max(err)))
+            if worst <= rel_tol / n_levels:
+                break
+            if n >= n_max:
+                raise InputError("numerics.table_tolerance", rel_tol,
+                                 f"needs more than {n_max} table points here (reached {worst:.2e}); "
+                                 "loosen the tolerance or split the table")
+            n = min(n_max, int(n * 1.5) | 1)
+        n_level.append(n)
+    tables = []
+    for s, p, fl in zip(specs, parts, floors, strict=True):
+        segs = tuple(_segment(r0, r1, ra, n, ff, ee) for (r0, r1, ra, ff, ee), n in zip(p, n_level, strict=True))
+        tables.append(PairTable(s.keyword, segs, measure_error(s, segs, fl), fl, s.r_split))
+    return tables, n_level
+
+
+def table_section(keyword: str, seg: TableSegment, comment: str = "") -> str:
+    """Text of one table section in LAMMPS format (``N n RSQ lo hi``)."""
+    lines = []
+    if comment:
+        lines += [f"# {c}" for c in comment.splitlines()]
+    lines += [keyword, f"N {seg.n} RSQ {seg.r_inner:.16g} {seg.r_cut:.16g}", ""]
+    rk = seg.r
+    lines += [f"{i + 1} {r:.16g} {e:.16g} {f:.16g}" for i, (r, e, f) in enumerate(zip(rk, seg.energy, seg.force, strict=True))]
+    return "\n".join(lines) + "\n\n"
+
+
+def table_file_text(tables: Sequence[PairTable], level: int, header: str = "") -> str:
+    """One file holding segment ``level`` of every table (one file per pair_style table instance)."""
+    out = [f"# {h}" for h in header.splitlines()] + [""] if header else []
+    body = "".join(table_section(t.keyword, t.segments[level],
+                                 f"worst relative force error (all segments) {t.max_rel_force_error:.3e}")
+                   for t in tables)
+    return "\n".join(out) + body
