@@ -1,0 +1,2 @@
+# Sweep configuration (rules arrive with the pipeline issue).
+sweeps: {}
