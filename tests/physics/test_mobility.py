@@ -37,3 +37,12 @@ def test_drift_force_balances_drag():
     f = drift_force(0.035, 1e8, A, 500.0)
     assert f / stokes_drag(A) == pytest.approx(drift_velocity(0.035, 1e8, A, 500.0), rel=1e-14)
     assert electrophoretic_mobility(-0.02, 1e8, A) < 0
+
+
+def test_no_overflow_or_warning_over_the_range():
+    """kappa a 0.01..5000, +-200 mV, radii 10 nm..10 um: finite, warnings are errors here."""
+    a = np.geomspace(10e-9, 10e-6, 9)[:, None, None]
+    ka = np.concatenate([[0.0], np.geomspace(0.01, 5000, 30)])[None, :, None]
+    z = np.linspace(-0.2, 0.2, 5)[None, None, :]
+    v = drift_velocity(z, ka / a, a, 1e3)
+    assert np.all(np.isfinite(v)) and np.all(np.isfinite(henry_function(ka)))
