@@ -1,0 +1,378 @@
+"""Python in the LAMMPS time loop: the fix-external callback of a run (driver side of the deck/run contract).
+
+The deck puts ``fix epd_callback all external pf/callback N 1`` in its setup and a
+``CallbackSpec(fix_id, every, handlers)`` on the deck. :class:`Dispatcher` registers one
+function with ``lmp.set_fix_external_callback``; every N steps LAMMPS calls it at the end of
+the force computation (``post_force``), and it
+
+1. zeroes the fix's external-force array (fix external adds it to the forces every step and
+   LAMMPS never initialises it; the handlers do not apply forces),
+2. snapshots the local ``type``, ``q`` and ``fix property/atom`` values (for the ghost update and
+   for :meth:`Dispatcher.rewind`),
+3. builds a :class:`CallbackContext` with writable views and calls each handler in order,
+4. makes ghost atoms consistent with their owners (see below),
+5. catches every exception (ctypes would print and swallow it), records it, and skips the handlers
+   from then on; the driver re-raises it after the run returns (:meth:`Dispatcher.raise_if_failed`).
+
+Ghost consistency
+-----------------
+LAMMPS copies ``type`` and ``q`` to ghost atoms (periodic images and, under MPI, atoms owned by
+another rank) only when it rebuilds neighbour lists. A type change made by a handler would reach
+the pairs that see the particle through a ghost only at the next rebuild, so a pair crossing the
+periodic boundary (or a sub-domain boundary) would keep the old interaction for an unknown number
+of steps. After the handlers ran, the dispatcher finds the local atoms whose type or charge
+changed, gathers their ``(tag, type, q)`` over all ranks (one ``allgather`` of the counts plus
+three ``Allgatherv`` under MPI, nothing in serial) and writes the new values into every ghost with
+one of those tags (a ``searchsorted`` on the sorted changed tags). A change therefore takes effect
+for every pair from the very next force computation. The cost is O(nlocal + nghost) numpy work per
+callback when nothing changed and one small collective under MPI; ``tests/benchmarks/bench_run.py``
+measures it. ``fix property/atom`` values are not copied to ghosts (no pair style reads them; a
+deck that needs ghost values of them would add it here).
+
+Chunk boundaries
+----------------
+Every LAMMPS ``run`` command recomputes the forces at its first step. In one continuous run, the
+forces of step s (a callback step) are computed with the types *before* the handlers of step s
+ran; the new types act from step s+1. If the driver ends a chunk at such a step and starts the
+next ``run`` as is, that recomputation would use the new types one step early, and results would
+depend on where chunks end. The driver therefore calls :meth:`Dispatcher.rewind` at such a
+boundary: it restores the pre-handler values (and their ghosts); the next ``run`` recomputes the
+forces of step s exactly as the continuous run had them and calls the callback again for step s,
+so the handlers run again on the same state. Restart files written at a boundary hold that
+pre-handler state, so a resumed run continues exactly like a straight one. The one requirement on
+handlers: they are functions of the context (step, time, positions, types, charges, properties),
+not of how often they were called.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import SimulationError
+
+try:  # the deck side owns SI <-> LAMMPS conversion (docs/deck_run_interface.md "Units")
+    from .lammps_units import length_from_lammps as _length_from_lammps
+except ImportError:  # pragma: no cover - until epd.lammps_units lands: units micro, length in um
+    def _length_from_lammps(value):
+        return np.asarray(value) * 1e-6
+
+
+@dataclass
+class CallbackContext:
+    """What a handler sees: the local atoms of this rank at ``step``.
+
+    ``type``, ``q`` and the arrays in ``props`` are writable views into LAMMPS memory (local atoms
+    only); ``tag``, ``x_m`` and ``radius_m`` are read-only copies in SI. ``q`` is in LAMMPS units
+    (picocoulomb) and is None when the atom style has no charge.
+    """
+
+    step: int
+    time_s: float
+    nlocal: int
+    tag: np.ndarray
+    x_m: np.ndarray
+    radius_m: np.ndarray
+    type: np.ndarray
+    q: np.ndarray | None
+    props: dict[str, np.ndarray]
+    comm: object | None = None
+
+
+@dataclass
+class CallbackStats:
+    """Counters of a dispatcher: calls, time in handlers and in the ghost update (seconds)."""
+
+    calls: int = 0
+    handler_s: float = 0.0
+    ghost_s: float = 0.0
+    total_s: float = 0.0
+    ghost_updates: int = 0  # ghost values written
+
+    def as_dict(self) -> dict:
+        return {
+            "calls": self.calls,
+            "handler_s": self.handler_s,
+            "ghost_s": self.ghost_s,
+            "total_s": self.total_s,
+            "ghost_updates": self.ghost_updates,
+        }
+
+
+@dataclass
+class _Snapshot:
+    step: int
+    tag: np.ndarray
+    type: np.ndarray
+    q: np.ndarray | None
+    props: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def property_atom_names(setup: str) -> list[str]:
+    """Names of the per-atom vectors that ``fix property/atom`` commands in ``setup`` define.
+
+    Only scalar per-atom vectors (``d_name``, ``i_name``) are returned; ``mol``, ``q`` and
+    array properties (``d2_name[N]``) are not.
+    """
+    names: list[str] = []
+    for raw in setup.splitlines():
+        words = raw.split("#", 1)[0].split()
+        if len(words) > 4 and words[0] == "fix" and words[3] == "property/atom":
+            for w in words[4:]:
+                if w in ("ghost", "yes", "no"):
+                    continue
+                if (w.startswith("d_") or w.startswith("i_")) and w not in names:
+                    names.append(w)
+    return names
+
+
+class Dispatcher:
+    """Calls the deck's handlers from the fix-external callback of one LAMMPS instance.
+
+    Parameters
+    ----------
+    lmp : lammps.lammps
+        The instance (setup already executed, so the fix exists).
+    fix_id : str
+        ID of the ``fix external pf/callback`` (``"epd_callback"`` in decks).
+    handlers : sequence of callables ``handler(ctx: CallbackContext) -> None``
+    dt_s : float
+        Time step in seconds; ``ctx.time_s = step * dt_s``.
+    comm : mpi4py communicator or None
+    prop_names : names of ``fix property/atom`` vectors passed as ``ctx.props``
+    ghost_sync : bool
+        Update ghosts after the handlers (see the module docstring). Off only for measurements
+        and for the test that shows why it is needed.
+    """
+
+    def __init__(
+        self,
+        lmp,
+        fix_id: str,
+        handlers: Sequence[Callable[[CallbackContext], None]],
+        dt_s: float,
+        *,
+        comm=None,
+        prop_names: Sequence[str] = (),
+        ghost_sync: bool = True,
+    ):
+        self.lmp = lmp
+        self.fix_id = fix_id
+        self.handlers = list(handlers)
+        self.dt_s = float(dt_s)
+        self.comm = comm
+        self.prop_names = list(prop_names)
+        self.ghost_sync = ghost_sync
+        self.stats = CallbackStats()
+        self.error: BaseException | None = None
+        self.error_step: int | None = None
+        self.error_traceback: str = ""
+        self.last_step: int | None = None
+        self._snapshot: _Snapshot | None = None
+        self._has_q = int(lmp.extract_setting("q_flag")) == 1
+        self._installed = False
+
+    # -- installation -------------------------------------------------------------------------
+
+    def install(self) -> None:
+        """Register the callback with LAMMPS and zero the external-force array."""
+        self.lmp.set_fix_external_callback(self.fix_id, self._callback)
+        self._installed = True
+        self.zero_external_force()
+
+    def zero_external_force(self) -> None:
+        """Zero fix external's force array for the local atoms (LAMMPS leaves it uninitialised)."""
+        nlocal = int(self.lmp.extract_global("nlocal"))
+        if nlocal == 0:
+            return
+        ptr = self.lmp.fix_external_get_force(self.fix_id)
+        if ptr:
+            f = self.lmp.numpy.darray(ptr, nlocal, 3)
+            f[:] = 0.0
+
+    # -- the callback -------------------------------------------------------------------------
+
+    def _callback(self, caller, ntimestep, nlocal, tag, x, fext) -> None:  # noqa: ARG002
+        # Never let an exception escape into ctypes: it would be printed and lost.
+        t0 = time.perf_counter()
+        try:
+            fext[:] = 0.0
+            self.dispatch(int(ntimestep), int(nlocal), tag, x)
+        except BaseException as exc:  # noqa: BLE001 - recorded and re-raised after the run
+            self._record(int(ntimestep), exc)
+        self.stats.total_s += time.perf_counter() - t0
+
+    def _record(self, step: int, exc: BaseException) -> None:
+        if self.error is None:
+            self.error = exc
+            self.error_step = step
+            self.error_traceback = traceback.format_exc()
+
+    def _views(self, nlocal: int):
+        lmp = self.lmp
+        nall = nlocal + int(lmp.extract_global("nghost"))
+        typ = lmp.numpy.extract_atom("type", nelem=nall)
+        q = lmp.numpy.extract_atom("q", nelem=nall) if self._has_q else None
+        return nall, typ, q
+
+    def dispatch(self, step: int, nlocal: int, tag=None, x=None) -> None:
+        """Run the handlers for ``step`` on the current local atoms, then update ghosts.
+
+        Called by LAMMPS through the callback; the driver calls it directly (``tag``/``x`` None)
+        to re-apply the handlers after :meth:`rewind` at the end of a run.
+        """
+        lmp = self.lmp
+        if tag is None:
+            tag = lmp.numpy.extract_atom("id", nelem=nlocal)
+            x = lmp.numpy.extract_atom("x", nelem=nlocal, dim=3)
+        nall, typ, q = self._views(nlocal)
+        typ_local = typ[:nlocal]
+        q_local = q[:nlocal] if q is not None else None
+        props = {name: lmp.numpy.extract_atom(name, nelem=nlocal) for name in self.prop_names}
+        snap = _Snapshot(
+            step=step,
+            tag=np.array(tag[:nlocal], copy=True),
+            type=typ_local.copy(),
+            q=q_local.copy() if q_local is not None else None,
+            props={k: v.copy() for k, v in props.items()},
+        )
+        self._snapshot = snap
+        self.last_step = step
+        t0 = time.perf_counter()
+        if self.error is None and self.handlers:
+            ctx = CallbackContext(
+                step=step,
+                time_s=step * self.dt_s,
+                nlocal=nlocal,
+                tag=snap.tag,
+                x_m=_length_from_lammps(np.array(x[:nlocal], dtype=float)),
+                radius_m=_length_from_lammps(np.array(lmp.numpy.extract_atom("radius", nelem=nlocal), dtype=float)),
+                type=typ_local,
+                q=q_local,
+                props=props,
+                comm=self.comm,
+            )
+            ctx.tag.flags.writeable = False
+            try:
+                for handler in self.handlers:
+                    handler(ctx)
+            except BaseException as exc:  # noqa: BLE001 - ghosts must still be updated collectively
+                self._record(step, exc)
+        t1 = time.perf_counter()
+        self.stats.calls += 1
+        self.stats.handler_s += t1 - t0
+        if self.ghost_sync:
+            self._update_ghosts(nlocal, nall, snap.tag, snap.type, snap.q, typ, q)
+        self.stats.ghost_s += time.perf_counter() - t1
+
+    # -- ghosts -------------------------------------------------------------------------------
+
+    def _update_ghosts(self, nlocal, nall, tag_local, old_type, old_q, typ, q) -> None:
+        """Write changed (type, q) of local atoms into all ghosts with the same tag, on every rank."""
+        changed = typ[:nlocal] != old_type
+        if q is not None:
+            changed |= q[:nlocal] != old_q
+        idx = np.flatnonzero(changed)
+        ctag = tag_local[idx].astype(np.int64)
+        ctype = typ[:nlocal][idx].astype(np.int32)
+        cq = q[:nlocal][idx].astype(float) if q is not None else np.zeros(len(idx))
+        ctag, ctype, cq = self._allgather_changes(ctag, ctype, cq)
+        if len(ctag) == 0 or nall == nlocal:
+            return
+        order = np.argsort(ctag, kind="stable")
+        stags = ctag[order]
+        gtag = self.lmp.numpy.extract_atom("id", nelem=nall)[nlocal:nall].astype(np.int64)
+        pos = np.searchsorted(stags, gtag)
+        pos[pos >= len(stags)] = 0
+        hit = stags[pos] == gtag
+        if not hit.any():
+            return
+        gi = nlocal + np.flatnonzero(hit)
+        src = order[pos[hit]]
+        typ[gi] = ctype[src]
+        if q is not None:
+            q[gi] = cq[src]
+        self.stats.ghost_updates += int(hit.sum())
+
+    def _allgather_changes(self, ctag, ctype, cq):
+        comm = self.comm
+        if comm is None or comm.Get_size() == 1:
+            return ctag, ctype, cq
+        from mpi4py import MPI  # noqa: PLC0415 - only under MPI
+
+        counts = np.array(comm.allgather(len(ctag)), dtype=np.int64)
+        total = int(counts.sum())
+        if total == 0:
+            return ctag[:0], ctype[:0], cq[:0]
+        displ = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        out_tag = np.empty(total, dtype=np.int64)
+        out_type = np.empty(total, dtype=np.int32)
+        out_q = np.empty(total, dtype=float)
+        comm.Allgatherv(np.ascontiguousarray(ctag), [out_tag, counts, displ, MPI.INT64_T])
+        comm.Allgatherv(np.ascontiguousarray(ctype), [out_type, counts, displ, MPI.INT32_T])
+        comm.Allgatherv(np.ascontiguousarray(cq), [out_q, counts, displ, MPI.DOUBLE])
+        return out_tag, out_type, out_q
+
+    # -- chunk boundaries ---------------------------------------------------------------------
+
+    def rewind(self, step: int) -> bool:
+        """Restore the values the handlers of ``step`` changed (locals and ghosts).
+
+        Returns True when the handlers ran at ``step`` (and were rewound), else False. Must be
+        called on every rank (the ghost update is collective under MPI).
+        """
+        fired = self._snapshot is not None and self._snapshot.step == step
+        if self.comm is not None and self.comm.Get_size() > 1:
+            fired = bool(self.comm.allreduce(int(fired), op=_mpi_max()))
+        if not fired:
+            return False
+        snap = self._snapshot
+        lmp = self.lmp
+        nlocal = int(lmp.extract_global("nlocal"))
+        nall, typ, q = self._views(nlocal)
+        if snap is None or len(snap.tag) != nlocal:
+            raise RuntimeError("rewind: local atoms changed since the callback")  # cannot happen between runs
+        tag_now = lmp.numpy.extract_atom("id", nelem=nlocal)
+        if not np.array_equal(tag_now, snap.tag):
+            raise RuntimeError("rewind: local atoms were reordered since the callback")
+        new_type = typ[:nlocal].copy()
+        new_q = q[:nlocal].copy() if q is not None else None
+        typ[:nlocal] = snap.type
+        if q is not None:
+            q[:nlocal] = snap.q
+        for name, old in snap.props.items():
+            lmp.numpy.extract_atom(name, nelem=nlocal)[:] = old
+        # ghosts: "changed" relative to the values the ghosts now hold (the post-handler ones)
+        self._update_ghosts(nlocal, nall, snap.tag, new_type, new_q, typ, q)
+        self._snapshot = None
+        return True
+
+    def raise_if_failed(self) -> None:
+        """Re-raise a recorded handler exception (collectively under MPI)."""
+        failed = self.error is not None
+        if self.comm is not None and self.comm.Get_size() > 1:
+            failed = bool(self.comm.allreduce(int(failed), op=_mpi_max()))
+        if failed:
+            if self.error is None:
+                raise SimulationError("a callback handler failed on another MPI rank")
+            raise CallbackError(self.error_step, self.error, self.error_traceback)
+
+
+class CallbackError(SimulationError):
+    """A handler raised inside the LAMMPS callback; raised by the driver after the run returned."""
+
+    def __init__(self, step: int | None, original: BaseException, tb: str = ""):
+        self.step = step
+        self.original = original
+        self.traceback = tb
+        super().__init__(f"callback handler failed at step {step}: {type(original).__name__}: {original}")
+
+
+def _mpi_max():
+    from mpi4py import MPI  # noqa: PLC0415
+
+    return MPI.MAX
