@@ -194,7 +194,7 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
     """Tabulate several pairs that share one pair style: a common N per segment level.
 
     Returns the tables and the N of each segment level ([N] or [N_near, N_far]); N grows by
-    factors of 1.5 from n_min until every table meets ``rel_tol`` (worst relative force error
+    factors of 1.5 from n_min, then is bisected to within 3 % of the smallest N, until every table meets ``rel_tol`` (worst relative force error
     between knots, |F| floored at each spec's force_floor). Raises InputError naming the
     tolerance when n_max points are not enough.
     """
@@ -215,8 +215,8 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
     # Each level's N is found on its own: error of the level with the other level exact.
     n_level = []
     for lev in range(n_levels):
-        n = n_min
-        while True:
+
+        def worst_error(n, lev=lev):
             worst = 0.0
             for s, p, fl in zip(specs, parts, floors, strict=True):
                 r0, r1, ra, ff, ee = p[lev]
@@ -225,13 +225,23 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
                 probes = probes[(probes >= r0) & (probes < r1)]
                 err = np.abs(seg.interpolate(probes)[1] - ff(probes)) / np.maximum(np.abs(s.force(probes)), fl)
                 worst = max(worst, float(np.max(err)))
-            if worst <= rel_tol / n_levels:
-                break
+            return worst
+
+        target = rel_tol / n_levels
+        n_lo, n = None, n_min
+        while (worst := worst_error(n)) > target:
             if n >= n_max:
                 raise InputError("numerics.table_tolerance", rel_tol,
                                  f"needs more than {n_max} table points here (reached {worst:.2e}); "
                                  "loosen the tolerance or split the table")
-            n = min(n_max, int(n * 1.5) | 1)
+            n_lo, n = n, min(n_max, int(n * 1.5) | 1)
+        # bisect between the last failing and the first passing N (within 3 %)
+        while n_lo is not None and n - n_lo > max(2, n // 33):
+            mid = (n_lo + n) // 2
+            if worst_error(mid) <= target:
+                n = mid
+            else:
+                n_lo = mid
         n_level.append(n)
     tables = []
     for s, p, fl in zip(specs, parts, floors, strict=True):
