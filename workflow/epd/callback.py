@@ -369,7 +369,10 @@ class CallbackError(SimulationError):
         self.step = step
         self.original = original
         self.traceback = tb
-        super().__init__(f"callback handler failed at step {step}: {type(original).__name__}: {original}")
+        text = " ".join(str(original).split())
+        if len(text) > 300:
+            text = text[:297] + "..."
+        super().__init__(f"callback handler failed at step {step}: {type(original).__name__}: {text}")
 
 
 def _mpi_max():
