@@ -154,7 +154,7 @@ create_box 2 box
 set group all diameter {2 * RADIUS} density 5.89
 set group all charge 0.0
 {dynamics}{extra}{dump}{dump_fmt}"""
-    resume = f"{dynamics}{extra}{dump.strip()} append yes\n{dump_fmt}"
+    resume = f"{dynamics}{extra}{dump}dump_modify epd_dump append yes\n{dump_fmt}"
     spec = MiniCallbackSpec("epd_callback", callback_every, tuple(handlers)) if callback_every else None
     return MiniDeck(
         scene=MiniScene(name=name, numerics={"seed": seed}),
