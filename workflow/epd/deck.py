@@ -1,0 +1,838 @@
+"""LAMMPS decks from scenes (deck side of docs/deck_run_interface.md).
+
+``build_deck(scene) -> Deck`` turns a validated :class:`epd.scene.Scene` into a readable LAMMPS input
+(``units micro``) plus its files (particles.data, DLVO tables) and, when the scene has
+``electrolysis``, a :class:`CallbackSpec` whose handlers the run driver calls every N steps.
+
+Deck layout (fixed order): header (what it does, effects, time step and its limits, contact softening,
+tables and their measured errors), variables (every number is a named ``variable``), settings,
+particles, force model (one section per effect, registry order), fixes (integrator, domain walls,
+enforce2d), output, run.
+
+Per-particle state: state bins
+------------------------------
+A particle's DLVO interaction depends on its local pH (zeta) and ionic strength (kappa). The pH range
+the run can reach (``epd.physics.electrochem.ph_range`` over the box height and the duration, plus
+the bulk pH0) is split into K = ``numerics.state_bins`` equal pH bins; each bin carries
+(pH centre, zeta(pH centre), kappa at that pH along the model's own history). One LAMMPS atom type
+per (bin, size class), one ``pair_style table`` section per type pair built from both particles'
+(zeta, kappa) (kappa of a mixed pair: the mean), and the callback reassigns types. Why this design:
+the pair force then costs what a plain tabulated pair costs (no per-pair Python, no per-step
+re-tabulation), the per-pair interaction uses *both* particles' states, and K is an explicit accuracy
+knob (the zeta/kappa error is at most half a bin width in pH). The drift charge is not binned: the
+callback sets each particle's q from its exact local mobility and field. Without electrolysis K = 1
+(the bulk state).
+
+Time step
+---------
+At build time dt is checked against the limits of the stiffest interaction (reported in the header):
+overdamped contact gamma/k_Hertz and DLVO restoring stiffness gamma/k (only a *restoring* slope,
+-dF/dh > 0, limits the stability of explicit steps; the attractive vdW slope only accelerates a fall
+into contact, where the Hertz limit applies); inertial sqrt(m/k) and 2 m/gamma; with thermal noise
+and DLVO, the well resolution sqrt(2 D dt) <= 1/(10 kappa_max). The Hertz stiffness is taken at the
+overlap where the Hertz force balances the largest compressive load: the drift/gravity push plus,
+when the primary minimum is reachable (no barrier above 15 kT that the push cannot overcome), the
+deepest DLVO attraction. ``dt_s: auto`` takes ``dt_safety`` x the smallest limit.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from . import lammps_units as U
+from .constants import K_B
+from .effects import REGISTRY, make_effect
+from .errors import InputError
+from .physics import contact, dlvo, electrochem, mobility
+from .physics.zeta import ZetaCurve
+from .scene import Scene, region_height_um
+from .tables import PairSpec, tabulate_pairs, table_file_text
+
+TABLE_FILE = "dlvo.table"
+TABLE_FILE_FAR = "dlvo_far.table"
+DATA_FILE = "particles.data"
+DUMP_ID = "epd_dump"
+DUMP_FILE = "dump.lammpstrj"
+CALLBACK_FIX = "epd_callback"
+WELL_RESOLUTION = 0.1  # sqrt(2 D dt) <= this / kappa
+BARRIER_KT = 15.0
+
+
+@dataclass(frozen=True)
+class CallbackSpec:
+    """The Python part of the time loop: ``fix <fix_id> external pf/callback <every> 1`` and its handlers."""
+
+    fix_id: str
+    every: int
+    handlers: tuple[Callable, ...]
+
+
+@dataclass(frozen=True)
+class SizeClass:
+    index: int  # 1-based
+    radius_m: float
+    fraction: float
+    gamma: float  # kg/s
+    mass: float  # kg
+    D: float  # noqa: N815 - m^2/s
+
+    @property
+    def group(self) -> str:
+        return f"size_{self.index}"
+
+
+@dataclass(frozen=True)
+class StateBin:
+    index: int  # 0-based
+    ph_lo: float
+    ph_hi: float
+    ph: float
+    zeta_V: float  # noqa: N815
+    kappa_per_m: float
+
+
+@dataclass(frozen=True)
+class Deck:
+    """A generated deck. ``setup`` is every command before the first ``run``; see docs/deck_run_interface.md."""
+
+    scene: Scene
+    setup: str
+    files: Mapping[str, str]
+    n_steps: int
+    dt_s: float
+    dump_every: int
+    restart_every: int
+    thermo_every: int
+    callback: CallbackSpec | None
+    seed: int = 0
+    dt_limit_s: float = math.inf
+    dt_limits: Mapping[str, float] = field(default_factory=dict)
+    interaction: Mapping[str, float] = field(default_factory=dict)
+    table_report: Mapping[str, object] = field(default_factory=dict)
+    _model: object = field(default=None, repr=False, compare=False)
+
+    def text(self) -> str:
+        """in.lammps: setup + the run section."""
+        return self.setup + _banner("run") + "\n".join(
+            ["# the run driver (epd run) runs the same steps in chunks, writing restart/restart.<step>.bin",
+             "run ${n_steps}", ""])
+
+    def resume_setup(self, restart_file: str) -> str:
+        """Commands that continue from ``restart_file`` (read_restart + everything a restart does not store)."""
+        m = re.search(r"(\d+)", Path(restart_file).name)
+        return _render(self._model, resume=restart_file, resume_step=int(m.group(1)) if m else 1)[0]
+
+    def write(self, folder) -> Path:
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        for name, text in self.files.items():
+            (folder / name).write_text(text)
+        p = folder / "in.lammps"
+        p.write_text(self.text())
+        return p
+
+
+# ---------------------------------------------------------------------------------------------
+# the physical model of a scene (everything computed once)
+
+
+@dataclass
+class Model:
+    scene: Scene
+    data: dict
+    names: list
+    integrator: str
+    dim: int
+    classes: list
+    bins: list
+    bin_edges: np.ndarray
+    bulk_bin: int
+    bulk_kappa: float
+    conditions: object
+    zeta_curve: ZetaCurve
+    field_ref_V_m: float  # noqa: N815
+    young_used_Pa: float  # noqa: N815
+    tables: list = field(default_factory=list)
+    table_n: list = field(default_factory=list)
+    table_pairs: list = field(default_factory=list)  # (i, j, keyword, r_cut_um, r_split_um)
+    table_report: dict = field(default_factory=dict)
+    positions_um: np.ndarray | None = None
+    particle_class: np.ndarray | None = None
+    dt_s: float = 0.0
+    dt_limits: dict = field(default_factory=dict)
+    dt_notes: list = field(default_factory=list)
+    n_steps: int = 0
+    every: dict = field(default_factory=dict)
+
+    @property
+    def n_types(self) -> int:
+        return len(self.bins) * len(self.classes)
+
+    def type_id(self, b: int, c: int) -> int:
+        """Atom type of state bin b (0-based) and size class c (1-based)."""
+        return b * len(self.classes) + c
+
+    @property
+    def field_ref_lammps(self) -> float:
+        return float(U.field_to_lammps(self.field_ref_V_m))
+
+    def bulk_drift_charge(self, c: SizeClass) -> float:
+        zeta = self.bins[self.bulk_bin].zeta_V
+        s = self.data["suspension"]
+        mu = float(mobility.electrophoretic_mobility(zeta, self.bulk_kappa, c.radius_m, s["viscosity_Pa_s"],
+                                                     s["eps_r"]))
+        if self.field_ref_V_m == 0:
+            return 0.0
+        return float(U.efield_charge_to_lammps(c.gamma * mu * self.field_ref_V_m, self.field_ref_lammps))
+
+
+def _conditions(data, profile="linear"):
+    s, p = data["suspension"], data["process"]
+    return electrochem.CathodeConditions.from_lab_units(
+        s["ph0"], mg_mM=s["mg_mM"], current_density_mA_cm2=p["current_density_mA_cm2"],
+        temperature_K=s["temperature_K"], closure=s["closure"], profile=profile, eps_r=s["eps_r"])
+
+
+def _wrap_conditions(data, profile):
+    try:
+        return _conditions(data, profile)
+    except InputError as exc:  # name the scene key
+        key = {"ph0": "suspension.ph0", "mg_mol_m3": "suspension.mg_mM"}.get(exc.field, f"suspension.{exc.field}")
+        raise InputError(key, exc.value, exc.allowed) from None
+
+
+def build_model(scene: Scene) -> Model:
+    data = scene.to_dict()
+    names = scene.effect_names
+    s, num = data["suspension"], data["numerics"]
+    T, eta = s["temperature_K"], s["viscosity_Pa_s"]
+    rho = data["particles"]["density_kg_m3"]
+    classes = []
+    for i, sc in enumerate(data["particles"]["size_classes"]):
+        a = sc["radius_nm"] * 1e-9
+        g = float(mobility.stokes_drag(a, eta))
+        classes.append(SizeClass(i + 1, a, sc["fraction"], g, rho * 4.0 / 3.0 * math.pi * a**3, K_B * T / g))
+    zc = data["particles"]["zeta_csv"]
+    zeta_curve = ZetaCurve.default() if zc == "default" else ZetaCurve.from_csv(zc)
+    profile = scene.effect_parameters("electrolysis")["profile"] if "electrolysis" in names else "linear"
+    cond = _wrap_conditions(data, profile)
+    bulk = electrochem.local_state(cond, 0.0, 0.0)
+    bulk_kappa = float(bulk.kappa_per_m)
+    ph0 = s["ph0"]
+    duration = data["process"]["duration_s"]
+    height_m = data["domain"]["size_um"][1] * 1e-6
+    if "electrolysis" in names:
+        lo, hi = electrochem.ph_range(cond, duration, x_max_m=height_m)
+        lo, hi = min(lo, ph0), max(hi, ph0)
+        k = num["state_bins"] if hi - lo > 1e-9 else 1
+        edges = np.linspace(lo, hi, k + 1) if k > 1 else np.array([lo - 0.5, hi + 0.5])
+        # kappa as a function of pH along the model's own history at the surface (pH grows with the
+        # base excess in both closures, so kappa(pH) is single valued)
+        t = duration * np.linspace(0.0, 1.0, 4001) ** 2
+        st = electrochem.local_state(cond, 0.0, t)
+        ph_s, kap_s = np.asarray(st.pH), np.asarray(st.kappa_per_m)
+        order = np.argsort(ph_s)
+        ph_s, kap_s = ph_s[order], kap_s[order]
+        centres = 0.5 * (edges[:-1] + edges[1:]) if k > 1 else np.array([ph0])
+        kap_c = np.interp(centres, ph_s, kap_s) if ph_s[-1] > ph_s[0] else np.full(k, bulk_kappa)
+    else:
+        edges = np.array([ph0 - 0.5, ph0 + 0.5])
+        centres, kap_c = np.array([ph0]), np.array([bulk_kappa])
+    bins = [StateBin(i, float(edges[i]), float(edges[i + 1]), float(centres[i]), float(zeta_curve(centres[i])),
+                     float(kap_c[i])) for i in range(len(centres))]
+    bulk_bin = int(np.clip(np.searchsorted(edges, ph0, side="right") - 1, 0, len(bins) - 1))
+    # reference field: |E| = j/sigma of the bulk, or the drift effect's field
+    field_ref = float(bulk.field_V_m)
+    if "drift" in names:
+        fpar = scene.effect_parameters("drift")["field_V_m"]
+        if fpar != "auto":
+            field_ref = float(fpar)
+        elif not field_ref > 0:
+            raise InputError("process.current_density_mA_cm2", data["process"]["current_density_mA_cm2"],
+                             "> 0 for effect drift with field_V_m: auto (or give effects.drift.field_V_m)")
+    if not math.isfinite(field_ref):
+        field_ref = 0.0
+    young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
+    model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
+                  bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young)
+    _build_tables(model)
+    _time_step(model)
+    _place(model)
+    return model
+
+
+# ---------------------------------------------------------------------------------------------
+# DLVO tables
+
+
+def _pair_state(model, ti, tj):
+    S = len(model.classes)
+    bi, ci = divmod(ti - 1, S)
+    bj, cj = divmod(tj - 1, S)
+    return model.bins[bi], model.classes[ci], model.bins[bj], model.classes[cj]
+
+
+def _pair_functions(model, ti, tj):
+    """Force (1e-9 N) and energy (1e-15 J) of type pair (ti, tj) as functions of r (um)."""
+    d, names = model.data, model.names
+    bi, ci, bj, cj = _pair_state(model, ti, tj)
+    a1, a2 = ci.radius_m, cj.radius_m
+    H = d["particles"]["hamaker_J"]
+    hmin = d["numerics"]["h_min_nm"] * 1e-9
+    eps = d["suspension"]["eps_r"]
+    kap = 0.5 * (bi.kappa_per_m + bj.kappa_per_m)
+    vdw, edl = "van_der_waals" in names, "double_layer" in names
+
+    # the total DLVO force is held below h_min (energy continued linearly): one kink, at contact + h_min
+    def force(r_um):
+        h = np.maximum(np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2, hmin)
+        f = np.zeros_like(h)
+        if vdw:
+            f = f + dlvo.vdw_force(h, a1, a2, H, hmin)
+        if edl:
+            f = f + dlvo.edl_force(h, a1, a2, bi.zeta_V, bj.zeta_V, kap, eps)
+        return U.force_to_lammps(f)
+
+    def energy(r_um):
+        h_true = np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2
+        h = np.maximum(h_true, hmin)
+        e = np.zeros_like(h)
+        if vdw:
+            e = e + dlvo.vdw_energy(h, a1, a2, H, hmin)
+        if edl:
+            e = e + dlvo.edl_energy(h, a1, a2, bi.zeta_V, bj.zeta_V, kap, eps)
+        e = U.energy_to_lammps(e) + U.force_to_lammps(0.0) * 0.0
+        f_hold = force(np.asarray(r_um, dtype=float))  # equals F(h_min) below h_min
+        return e + np.where(h_true < hmin, f_hold * (hmin - h_true) * 1e6, 0.0)
+
+    return force, energy
+
+
+def table_range_um(model, ci, cj):
+    """(r_inner, r_cut, r_split or None, r_kink) in um for size classes ci, cj (1-based)."""
+    num, names = model.data["numerics"], model.names
+    a1, a2 = model.classes[ci - 1].radius_m, model.classes[cj - 1].radius_m
+    contact_um = (a1 + a2) * 1e6
+    h_cut = 0.0
+    if "van_der_waals" in names:
+        h_cut = max(h_cut, num["vdw_cutoff_nm"] * 1e-9)
+    kmin = min(b.kappa_per_m for b in model.bins)
+    if "double_layer" in names:
+        h_cut = max(h_cut, num["edl_cutoff_debye"] / kmin)
+    h_cut = min(h_cut, num["max_cutoff_nm"] * 1e-9)
+    r_cut = round(contact_um + h_cut * 1e6, 6)
+    r_inner = round(contact_um * (1.0 - num["table_inner_overlap"]), 6)
+    hmin_um = num["h_min_nm"] * 1e-3
+    kink = contact_um + hmin_um
+    # near segment: the steep 1/h^2 region of vdW (and a short-ranged EDL) from the deepest overlap to
+    # 20 h_min; far segment: everything beyond (smooth on the scale of h and 1/kappa)
+    h_split = 20.0 * hmin_um
+    r_split = round(contact_um + h_split, 6)
+    if r_split > contact_um + 0.5 * (r_cut - contact_um):
+        r_split = None
+    return r_inner, r_cut, r_split, kink
+
+
+def force_floor_lammps(model, fmax_lammps: float = 0.0) -> float:
+    """|F| floor of the relative table error (LAMMPS force units).
+
+    max(1e-3 x the largest |F| of any table at h >= h_min, 0.01 kT kappa_max): near the barrier the
+    total force crosses zero between a vdW and an EDL force that are each orders of magnitude larger,
+    so a relative error of the total is meaningless there; below the floor errors count as absolute
+    (tolerance x floor, e.g. 1e-4 x 1.6e-11 N = 1.6e-15 N for the paper's particles, far below kT kappa).
+    """
+    T = model.data["suspension"]["temperature_K"]
+    kmax = max(b.kappa_per_m for b in model.bins)
+    return float(max(1e-3 * fmax_lammps, U.force_to_lammps(0.01 * K_B * T * kmax)))
+
+
+def _build_tables(model: Model) -> None:
+    if not ({"van_der_waals", "double_layer"} & set(model.names)):
+        return
+    num = model.data["numerics"]
+    S = len(model.classes)
+    hmin_um = num["h_min_nm"] * 1e-3
+    fmax = 0.0
+    for ti in range(1, model.n_types + 1):
+        for tj in range(ti, model.n_types + 1):
+            ci, cj = (ti - 1) % S + 1, (tj - 1) % S + 1
+            r_in, r_cut, _, _ = table_range_um(model, ci, cj)
+            a_sum = (model.classes[ci - 1].radius_m + model.classes[cj - 1].radius_m) * 1e6
+            r = a_sum + hmin_um + np.geomspace(1e-7, r_cut - a_sum - hmin_um, 2000) - 1e-7
+            fmax = max(fmax, float(np.max(np.abs(_pair_functions(model, ti, tj)[0](r)))))
+    floor = force_floor_lammps(model, fmax)
+    specs, pairs = [], []
+    split_any = []
+    for ti in range(1, model.n_types + 1):
+        for tj in range(ti, model.n_types + 1):
+            ci, cj = (ti - 1) % S + 1, (tj - 1) % S + 1
+            split_any.append(table_range_um(model, ci, cj)[2] is not None)
+    use_split = all(split_any)
+    for ti in range(1, model.n_types + 1):
+        for tj in range(ti, model.n_types + 1):
+            ci, cj = (ti - 1) % S + 1, (tj - 1) % S + 1
+            r_in, r_cut, r_split, kink = table_range_um(model, ci, cj)
+            f, e = _pair_functions(model, ti, tj)
+            kw = f"DLVO_{ti}_{tj}"
+            specs.append(PairSpec(kw, f, e, r_in, r_cut, r_split=r_split if use_split else None, force_floor=floor,
+                                  r_kink=kink))
+            pairs.append((ti, tj, kw, r_cut, r_split if use_split else None))
+    tables, n_levels = tabulate_pairs(specs, rel_tol=num["table_tolerance"], n_max=num["table_max_points"])
+    model.tables, model.table_n, model.table_pairs = tables, n_levels, pairs
+    worst = max(t.max_rel_force_error for t in tables)
+    for t in tables:
+        for s in t.segments:
+            if not (np.all(np.isfinite(s.energy)) and np.all(np.isfinite(s.force))):
+                raise InputError("numerics", t.keyword, "finite table values (check h_min_nm and the cutoffs)")
+    model.table_report = {"n_tables": len(tables), "points": list(n_levels), "split": use_split,
+                          "max_rel_force_error": worst, "force_floor_N": float(U.force_from_lammps(floor)),
+                          "tolerance": num["table_tolerance"]}
+
+
+def _table_files(model) -> dict[str, str]:
+    if not model.tables:
+        return {}
+    hdr = (f"DLVO pair tables of scene {model.scene.name} (epd {__version__}); units micro: r um, E 1e-15 J, "
+           f"F 1e-9 N\nworst relative force error {model.table_report['max_rel_force_error']:.3e} "
+           f"(floor {model.table_report['force_floor_N']:.3e} N)")
+    files = {TABLE_FILE: table_file_text(model.tables, 0, hdr)}
+    if model.table_report["split"]:
+        files[TABLE_FILE_FAR] = table_file_text(model.tables, 1, hdr + "\nfar segments (hybrid/overlay)")
+    return files
+
+
+# ---------------------------------------------------------------------------------------------
+# time step
+
+
+def _max_restoring_stiffness(model) -> tuple[float, float, float]:
+    """(max restoring DLVO stiffness N/m, max attraction N, max repulsion N) over h >= h_min, all pairs."""
+    kmax, fatt, frep = 0.0, 0.0, 0.0
+    hmin = model.data["numerics"]["h_min_nm"] * 1e-9
+    S = len(model.classes)
+    for ti in range(1, model.n_types + 1):
+        for tj in range(ti, model.n_types + 1):
+            ci, cj = (ti - 1) % S + 1, (tj - 1) % S + 1
+            r_in, r_cut, _, _ = table_range_um(model, ci, cj)
+            a_sum = (model.classes[ci - 1].radius_m + model.classes[cj - 1].radius_m) * 1e6
+            h = hmin * 1e6 + np.geomspace(1e-6, r_cut - a_sum - hmin * 1e6, 6000) - 1e-6
+            r = a_sum + h
+            f = U.force_from_lammps(_pair_functions(model, ti, tj)[0](r))
+            dfdh = np.gradient(f, h * 1e-6)
+            kmax = max(kmax, float(np.max(-dfdh)))
+            fatt = max(fatt, float(np.max(-f)))
+            frep = max(frep, float(np.max(f)))
+    return max(kmax, 0.0), max(fatt, 0.0), frep
+
+
+def _time_step(model: Model) -> None:
+    d, names = model.data, model.names
+    num = d["numerics"]
+    T = d["suspension"]["temperature_K"]
+    gmin = min(c.gamma for c in model.classes)
+    mmin = min(c.mass for c in model.classes)
+    amin = min(c.radius_m for c in model.classes)
+    limits, notes = {}, []
+    push = 0.0
+    if "drift" in names:
+        zmax = max(abs(b.zeta_V) for b in model.bins)
+        kmax_b = max(b.kappa_per_m for b in model.bins)
+        field_max = model.field_ref_V_m
+        if "electrolysis" in names:
+            t = d["process"]["duration_s"] * np.linspace(0, 1, 201) ** 2
+            field_max = max(field_max, float(np.max(electrochem.local_state(model.conditions, 0.0, t).field_V_m)))
+        amax = max(c.radius_m for c in model.classes)
+        push += float(mobility.drift_force(zmax, kmax_b, amax, field_max, d["suspension"]["viscosity_Pa_s"],
+                                           d["suspension"]["eps_r"]))
+    if "gravity" in names:
+        g = model.scene.effect_parameters("gravity")["g_m_s2"]
+        drho = abs(d["particles"]["density_kg_m3"] - d["suspension"]["fluid_density_kg_m3"])
+        push += max(drho * 4 / 3 * math.pi * c.radius_m**3 * g for c in model.classes)
+    k_dlvo, f_att, f_rep = (0.0, 0.0, 0.0)
+    if model.tables:
+        k_dlvo, f_att, f_rep = _max_restoring_stiffness(model)
+        if k_dlvo > 0:
+            if model.integrator == "brownian":
+                limits["overdamped DLVO restoring stiffness gamma/k"] = float(contact.overdamped_dt_limit(gmin, k_dlvo))
+            else:
+                limits["inertial DLVO sqrt(m/k)"] = float(np.sqrt(mmin / k_dlvo))
+    if "contact" in names:
+        reachable = True
+        if model.tables and f_rep > push:
+            reachable = False  # reachable if any state bin has no barrier above BARRIER_KT
+            for bb in model.bins:
+                land = dlvo.dlvo_landscape(amin, amin, bb.zeta_V, bb.zeta_V, bb.kappa_per_m,
+                                           d["particles"]["hamaker_J"] if "van_der_waals" in names else 0.0,
+                                           d["suspension"]["eps_r"], T, num["h_min_nm"] * 1e-9)
+                if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
+                    reachable = True
+        load = push + (f_att if reachable else 0.0) + K_B * T / (amin * 1e-2)
+        e_star_w = float(contact.effective_modulus(model.young_used_Pa, d["particles"]["poisson"]))
+        k_c = 0.0
+        for R in ([amin / 2.0] + ([amin] if "electrode" in names else [])):
+            delta = float(contact.hertz_overlap_for_force(load, e_star_w, R))
+            k_c = max(k_c, float(contact.hertz_stiffness(delta, e_star_w, R)))
+        notes.append(f"Hertz stiffness {k_c:.3e} N/m at the load {load:.3e} N (push {push:.3e} N"
+                     f"{', + DLVO attraction' if reachable else ', primary minimum behind a barrier'})")
+        if model.integrator == "brownian":
+            limits["overdamped contact gamma/k_Hertz"] = float(contact.overdamped_dt_limit(gmin, k_c))
+        else:
+            limits["inertial contact sqrt(m/k_Hertz)"] = float(np.sqrt(mmin / k_c))
+    if model.integrator == "dem" and ("drag" in names):
+        limits["inertial drag 2m/gamma"] = 2.0 * mmin / max(c.gamma for c in model.classes)
+    if "brownian" in names and model.tables:
+        kmax = max(b.kappa_per_m for b in model.bins)
+        dmax = max(c.D for c in model.classes)
+        limits["DLVO well resolution sqrt(2 D dt) <= 0.1/kappa"] = (WELL_RESOLUTION / kmax) ** 2 / (2.0 * dmax)
+    limit = min(limits.values()) if limits else math.inf
+    dt = num["dt_s"]
+    if dt == "auto":
+        if not math.isfinite(limit):
+            dt = 1e-6
+            notes.append("no stiff interaction: auto dt = 1e-6 s")
+        else:
+            dt = float(f"{num['dt_safety'] * limit:.2g}")
+    elif dt > limit:
+        which = min(limits, key=limits.get)
+        suggest = float(f"{num['dt_safety'] * limit:.2g}")
+        raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "
+                         "(or soften contacts with numerics.contact_softening)")
+    model.dt_s, model.dt_limits, model.dt_notes = float(dt), limits, notes
+    duration = d["process"]["duration_s"]
+    model.n_steps = max(1, int(math.ceil(duration / dt - 1e-9)))
+    out = d["outputs"]
+
+    def every(key):
+        return max(1, min(model.n_steps, int(round(out[key] / dt))))
+
+    model.every = {"dump": every("dump_interval_s"), "restart": every("restart_interval_s"),
+                   "thermo": every("thermo_interval_s")}
+
+
+# ---------------------------------------------------------------------------------------------
+# initial positions
+
+
+def _place(model: Model) -> None:
+    d = model.data
+    dim = model.dim
+    size = d["domain"]["size_um"]
+    radii_um = np.array([c.radius_m * 1e6 for c in model.classes])
+    n = d["particles"]["count"]
+    gap = d["numerics"]["min_gap_nm"] * 1e-3
+    rng = np.random.default_rng(d["numerics"]["seed"])
+    if d["particles"]["positions_um"] is not None:
+        pos = np.array(d["particles"]["positions_um"], dtype=float)
+        if dim == 2:
+            pos = np.column_stack([pos, np.zeros(len(pos))])
+        cls = np.zeros(n, dtype=int)
+        a = radii_um[0]
+        for i in range(n):
+            dv = pos[:i] - pos[i]
+            dv[:, 0] -= size[0] * np.round(dv[:, 0] / size[0])
+            if dim == 3:
+                dv[:, 2] -= size[2] * np.round(dv[:, 2] / size[2])
+            dist = np.sqrt((dv**2).sum(axis=1))
+            if np.any(dist < 2 * a):
+                j = int(np.argmin(dist))
+                raise InputError(f"particles.positions_um[{i}]", pos[i, :dim].tolist(),
+                                 f"no overlap: centre distance to particle {j} is {dist[j]:.6g} um, must be >= "
+                                 f"{2 * a:.6g} um (overlapping initial particles are refused)")
+        model.positions_um, model.particle_class = pos, cls
+        return
+    fr = np.array([c.fraction for c in model.classes])
+    counts = np.floor(fr * n).astype(int)
+    counts[np.argmax(fr)] += n - counts.sum()
+    cls = np.repeat(np.arange(len(model.classes)), counts)
+    order = np.argsort(-radii_um[cls], kind="stable")  # big first
+    cls = cls[order]
+    y0 = d["domain"]["suspension"]["y_min_um"]
+    h = region_height_um(d)
+    pos = np.zeros((n, 3))
+    # cell list on a grid of the largest contact distance
+    cell = 2 * radii_um.max() + gap
+    nx = max(1, int(size[0] // cell))
+    ny = max(1, int(math.ceil(h / cell)) + 1)
+    nz = max(1, int(size[2] // cell)) if dim == 3 else 1
+    grid: dict = {}
+    attempts_max = 2000 * n + 100000
+    attempts = 0
+    for i in range(n):
+        a = radii_um[cls[i]]
+        while True:
+            attempts += 1
+            if attempts > attempts_max:
+                raise InputError("domain.suspension.fraction", d["domain"]["suspension"]["fraction"],
+                                 f"a fraction random sequential placement reaches: placed {i} of {n} particles "
+                                 f"(min gap {gap * 1e3:g} nm); lower the fraction or numerics.min_gap_nm")
+            p = np.array([rng.uniform(0, size[0]), rng.uniform(y0 + a, y0 + h - a) if h > 2 * a else y0 + a,
+                          rng.uniform(0, size[2]) if dim == 3 else 0.0])
+            cx, cy = int(p[0] // cell) % nx, int((p[1] - y0) // cell)
+            cz = int(p[2] // cell) % nz if dim == 3 else 0
+            ok = True
+            for ix in (cx - 1, cx, cx + 1):
+                for iy in (cy - 1, cy, cy + 1):
+                    for iz in ((cz - 1, cz, cz + 1) if dim == 3 else (0,)):
+                        for j in grid.get((ix % nx, iy, iz % nz), ()):
+                            dv = pos[j] - p
+                            dv[0] -= size[0] * round(dv[0] / size[0])
+                            if dim == 3:
+                                dv[2] -= size[2] * round(dv[2] / size[2])
+                            if dv @ dv < (a + radii_um[cls[j]] + gap) ** 2:
+                                ok = False
+                                break
+                        if not ok:
+                            break
+                    if not ok:
+                        break
+                if not ok:
+                    break
+            if ok:
+                pos[i] = p
+                grid.setdefault((cx, cy, cz), []).append(i)
+                break
+    model.positions_um, model.particle_class = pos, cls
+
+
+def _data_file(model) -> str:
+    d = model.data
+    size = d["domain"]["size_um"]
+    dim = model.dim
+    rho = U.density_to_lammps(d["particles"]["density_kg_m3"])
+    zlo, zhi = (0.0, size[2]) if dim == 3 else (-1.0, 1.0)
+    lines = [f"LAMMPS data file: initial particles of scene {model.scene.name} (epd {__version__}, "
+             f"seed {d['numerics']['seed']}); units micro", "",
+             f"{len(model.positions_um)} atoms", f"{model.n_types} atom types", "",
+             f"0.0 {size[0]:.10g} xlo xhi", f"0.0 {size[1]:.10g} ylo yhi", f"{zlo:.10g} {zhi:.10g} zlo zhi", "",
+             "Atoms # hybrid", ""]  # columns: id type x y z diameter density q
+    for i, (p, c) in enumerate(zip(model.positions_um, model.particle_class, strict=True)):
+        cl = model.classes[c]
+        t = model.type_id(model.bulk_bin, cl.index)
+        q = model.bulk_drift_charge(cl) if "drift" in model.names else 0.0
+        lines.append(f"{i + 1} {t} {p[0]:.12g} {p[1]:.12g} {p[2]:.12g} {2 * cl.radius_m * 1e6:.12g} {rho:.12g} {q:.12g}")
+    return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------------------------------------
+# rendering
+
+
+def _fmt(v) -> str:
+    if isinstance(v, (bool, np.bool_)):
+        return str(int(v))
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    return f"{float(v):.15g}"
+
+
+def _banner(title: str) -> str:
+    return "\n" + "#" * 80 + f"\n# {title}\n" + "#" * 80 + "\n"
+
+
+class DeckContext:
+    """What effects see while rendering: the model plus a variable registry and collected commands."""
+
+    def __init__(self, model: Model, resume_step: int = 0):
+        self.model = model
+        self.resume_step = resume_step
+        self.variables: list[tuple[str, str, str]] = []
+        self._var_names: set = set()
+        self.initial: list[str] = []
+        self.properties: list[str] = []
+        self.lmp = U
+
+    def __getattr__(self, item):  # delegate to the model (data, names, classes, bins, ...)
+        return getattr(self.model, item)
+
+    @property
+    def pair_hybrid(self) -> bool:
+        return bool(self.model.tables) and ("contact" in self.model.names or self.model.table_report.get("split"))
+
+    def var(self, name: str, value, comment: str = "") -> str:
+        if not re.match(r"^[A-Za-z0-9_]+$", name):
+            raise ValueError(name)
+        if name not in self._var_names:
+            self._var_names.add(name)
+            self.variables.append((name, _fmt(value), comment))
+        return "${" + name + "}"
+
+    def seed(self, k: int) -> int:
+        base = self.model.data["numerics"]["seed"]
+        return int((base * 1000003 + k * 7919 + self.resume_step * 104729) % 899999999 + 1)  # Marsaglia: <= 9e8
+
+    def add_initial(self, lines):
+        self.initial += list(lines)
+
+    def add_property(self, lines):
+        self.properties += list(lines)
+
+    def dlvo_pair_coeff_lines(self, owner: str) -> list[str]:
+        m = self.model
+        if owner != ("van_der_waals" if "van_der_waals" in m.names else "double_layer"):
+            return []
+        rep = m.table_report
+        lines = [f"# {rep['n_tables']} tables ({TABLE_FILE}" + (f" near, {TABLE_FILE_FAR} far" if rep["split"] else "")
+                 + f"), N = {rep['points']}, worst relative force error {rep['max_rel_force_error']:.3e} "
+                 f"(tolerance {rep['tolerance']:g}, |F| floor {rep['force_floor_N']:.3e} N)",
+                 "# pair_coeff type_i type_j " + ("table <instance> " if rep["split"] else
+                                                  ("table " if self.pair_hybrid else ""))
+                 + "<file> <keyword> <cutoff um>"]
+        for ti, tj, kw, rc, rs in m.table_pairs:
+            ci, cj = (ti - 1) % len(m.classes) + 1, (tj - 1) % len(m.classes) + 1
+            rcv = self.var(f"table_rc_s{min(ci, cj)}_s{max(ci, cj)}", rc, "table cutoff (um)")
+            if rep["split"]:
+                rsv = self.var(f"table_rsplit_s{min(ci, cj)}_s{max(ci, cj)}", rs, "near/far table split (um)")
+                lines.append(f"pair_coeff {ti} {tj} table 1 {TABLE_FILE} {kw} {rsv}")
+                lines.append(f"pair_coeff {ti} {tj} table 2 {TABLE_FILE_FAR} {kw} {rcv}")
+            else:
+                sub = "table " if self.pair_hybrid else ""
+                lines.append(f"pair_coeff {ti} {tj} {sub}{TABLE_FILE} {kw} {rcv}")
+        return lines
+
+    def wall_table_lines(self, params) -> list[str]:
+        raise InputError("effects.electrode.dlvo", True, "false (sphere-plate DLVO tables are not implemented yet)")
+
+
+def _pair_style(ctx) -> list[str]:
+    m = ctx.model
+    styles = []
+    if m.tables:
+        n = m.table_n
+        styles += [f"table linear {ctx.var('table_n_near', n[0], 'points of the near tables')}",
+                   f"table linear {ctx.var('table_n_far', n[1], 'points of the far tables')}"] if len(n) == 2 else \
+            [f"table linear {ctx.var('table_n', n[0], 'points per table')}"]
+    if "contact" in m.names:
+        styles.append("granular")
+    if not styles:
+        return ["# no pair interaction in this scene"]
+    if len(styles) == 1:
+        return [f"pair_style {styles[0]}"]
+    return [f"pair_style hybrid/overlay {' '.join(styles)}"]
+
+
+def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tuple[str, DeckContext]:
+    ctx = DeckContext(model, resume_step)
+    d, names = model.data, model.names
+    dim = model.dim
+    effects = [make_effect(n, model.scene.effect_parameters(n)) for n in REGISTRY if n in names]
+    v = ctx.var
+    # settings
+    dt = v("dt", U.time_to_lammps(model.dt_s), f"time step (us) = {model.dt_s:.6g} s")
+    n_steps = v("n_steps", model.n_steps, "steps of the whole run")
+    skin = v("neighbor_skin", d["numerics"]["neighbor_skin_nm"] * 1e-3, "neighbor skin (um)")
+    settings = []
+    if resume is None:
+        settings += ["units micro", f"dimension {dim}", "atom_style hybrid sphere charge",
+                     "boundary p f p", "atom_modify map yes"]
+    else:
+        settings += [f"read_restart {resume}"]
+    settings += [f"neighbor {skin} bin", "neigh_modify delay 0 every 1 check yes"]
+    if "contact" in names:
+        settings.append("comm_modify vel yes  # granular contact needs ghost velocities")
+    settings.append(f"timestep {dt}")
+    body = [_banner("settings") + "\n".join(settings)]
+    # force model (effects render first: they register variables and initial commands)
+    force = [_banner("force model (one section per effect)"), "\n".join(_pair_style(ctx))]
+    force += [e.to_lammps(ctx) for e in effects]
+    # particles
+    part = []
+    if resume is None:
+        part.append(f"read_data {DATA_FILE}")
+        for c in model.classes:
+            types = " ".join(str(model.type_id(b.index, c.index)) for b in model.bins)
+            part.append(f"group {c.group} type {types}  # size class {c.index}: radius {c.radius_m * 1e9:g} nm")
+    part += ctx.properties
+    if resume is None:
+        part += ctx.initial
+    body.append(_banner("particles") + "\n".join(part))
+    body += force
+    # fixes
+    fx = []
+    T = v("temperature", d["suspension"]["temperature_K"], "K")
+    if model.integrator == "brownian":
+        rng = "gaussian" if "brownian" in names else "none"
+        fx.append(f"# overdamped Stokes dynamics, noise {'on' if rng == 'gaussian' else 'off (rng none: deterministic)'}")
+        for c in model.classes:
+            g = v(f"gamma_s{c.index}", U.drag_to_lammps(c.gamma), "")
+            sd = v(f"seed_s{c.index}", ctx.seed(c.index), "")
+            fx.append(f"fix integrate_s{c.index} {c.group} brownian {T} {sd} rng {rng} gamma_t {g}")
+    else:
+        fx.append("# inertial DEM (paper Eqs. 1-3): velocity Verlet for translation and rotation")
+        fx.append("fix integrate all nve/sphere")
+    fx.append("# domain: x" + (" and z" if dim == 3 else "") + " periodic, reflecting wall at the top y = Ly"
+              + ("" if "electrode" in names else " and at y = 0 (no electrode effect)"))
+    fx.append("fix domain_walls all wall/reflect yhi EDGE" + ("" if "electrode" in names else " ylo EDGE"))
+    if dim == 2:
+        fx.append("fix planar all enforce2d")
+    body.append(_banner("fixes: integrator and domain") + "\n".join(fx))
+    # output
+    cols = "id type x y z radius q" + (" d_pH d_zeta_V d_kappa_per_m" if "electrolysis" in names else "")
+    out = [f"thermo {v('thermo_every', model.every['thermo'], 'steps')}",
+           "thermo_style custom step time atoms pe ke",
+           "thermo_modify norm no lost error flush yes",
+           f"dump {DUMP_ID} all custom {v('dump_every', model.every['dump'], 'steps')} {DUMP_FILE} {cols}",
+           f"dump_modify {DUMP_ID} sort id format float %.10g" + (" append yes" if resume else "")]
+    body.append(_banner("output") + "\n".join(out))
+    header = _header(model, resume)
+    varlines = [_banner("variables (every number of the deck)")]
+    for name, val, com in ctx.variables:
+        varlines.append(f"variable {name:<22s} equal {val:<24s}" + (f" # {com}" if com else ""))
+    return header + "\n".join(varlines) + "\n" + "\n".join(body) + "\n", ctx
+
+
+def _header(model: Model, resume) -> str:
+    d = model.data
+    lines = [f"LAMMPS deck for scene '{model.scene.name}' (epd {__version__}), generated by epd deck; do not edit",
+             f"scene sha256 {model.scene.sha256}",
+             f"{d['description']}" if d["description"] else "",
+             f"{'Continues from restart ' + resume if resume else 'Simulates'} {d['particles']['count']} particles "
+             f"({model.dim}D, {model.integrator} integrator) for {d['process']['duration_s']:g} s at "
+             f"{d['process']['current_density_mA_cm2']:g} mA/cm^2, pH0 {d['suspension']['ph0']:g}, "
+             f"Mg(OH)2 {d['suspension']['mg_mM']:g} mM; cathode at y = 0",
+             f"effects: {', '.join(model.names) or 'none'}",
+             f"time step {model.dt_s:.4g} s, {model.n_steps} steps; limits:"]
+    lines += [f"  {k}: {val:.3e} s" for k, val in model.dt_limits.items()] or ["  (none)"]
+    lines += [f"  {n}" for n in model.dt_notes]
+    if "contact" in model.names:
+        s = d["numerics"]["contact_softening"]
+        lines.append(f"CONTACT SOFTENING: Young's modulus {d['particles']['young_GPa']:g} GPa x {s:g} = "
+                     f"{model.young_used_Pa / 1e9:.4g} GPa" + (" (true stiffness)" if s == 1 else ""))
+    if model.tables:
+        r = model.table_report
+        lines.append(f"DLVO tables: {r['n_tables']} type pairs x N = {r['points']}, worst relative force error "
+                     f"{r['max_rel_force_error']:.2e}; state bins K = {len(model.bins)}, size classes "
+                     f"{len(model.classes)}, atom types {model.n_types}")
+    lines.append("units micro: um, picogram, us, K, picocoulomb; see epd/lammps_units.py")
+    return "\n".join("# " + ln if ln else "#" for ln in lines) + "\n"
+
+
+def build_deck(scene: Scene) -> Deck:
+    """Validate the physics of ``scene`` (time step, tables, placement) and generate its deck."""
+    model = build_model(scene)
+    setup, ctx = _render(model)
+    handlers = []
+    for n in REGISTRY:
+        if n in model.names:
+            h = make_effect(n, scene.effect_parameters(n)).callback(ctx)
+            if h is not None:
+                handlers.append(h)
+    cb = CallbackSpec(CALLBACK_FIX, model.data["numerics"]["callback_interval"], tuple(handlers)) if handlers else None
+    files = {DATA_FILE: _data_file(model), **_table_files(model)}
+    bb = model.bins[model.bulk_bin]
+    d = model.data
+    inter = {"radius_m": model.classes[0].radius_m, "hamaker_J": d["particles"]["hamaker_J"],
+             "eps_r": d["suspension"]["eps_r"], "temperature_K": d["suspension"]["temperature_K"],
+             "h_min_m": d["numerics"]["h_min_nm"] * 1e-9, "zeta_V": bb.zeta_V, "kappa_per_m": model.bulk_kappa}
+    return Deck(scene=scene, setup=setup, files=files, n_steps=model.n_steps, dt_s=model.dt_s,
+                dump_every=model.every["dump"], restart_every=model.every["restart"],
+                thermo_every=model.every["thermo"], callback=cb, seed=d["numerics"]["seed"],
+                dt_limit_s=min(model.dt_limits.values()) if model.dt_limits else math.inf,
+                dt_limits=dict(model.dt_limits), interaction=inter, table_report=dict(model.table_report),
+                _model=model)

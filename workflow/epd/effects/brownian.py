@@ -1,0 +1,30 @@
+"""Thermal (Brownian) noise."""
+
+from __future__ import annotations
+
+from .base import Effect
+
+
+class Brownian(Effect):
+    """Thermal noise consistent with the Stokes drag: <dx^2> = 2 D dt per dimension, D = kT/gamma (m^2/s).
+
+    brownian integrator: ``fix brownian ... rng gaussian`` (without this effect: ``rng none``,
+    deterministic). dem: ``fix langevin T T m/gamma seed`` per size class (drag + noise).
+    """
+
+    name = "brownian"
+    requires = ("drag",)
+    requires_why = "the noise amplitude follows from the drag (fluctuation-dissipation)"
+
+    def to_lammps(self, ctx) -> str:
+        T = ctx.var("temperature", ctx.data["suspension"]["temperature_K"], "K")
+        lines = []
+        if ctx.integrator == "brownian":
+            lines.append("# noise on: fix integrate_s* use rng gaussian (fixes section)")
+        else:
+            for c in ctx.classes:
+                damp = ctx.var(f"langevin_damp_s{c.index}", ctx.lmp.time_to_lammps(c.mass / c.gamma),
+                               f"m/gamma size class {c.index} (us)")
+                seed = ctx.var(f"seed_noise_s{c.index}", ctx.seed(100 + c.index), "")
+                lines.append(f"fix noise_s{c.index} {c.group} langevin {T} {T} {damp} {seed}")
+        return self.section("thermal noise", lines)

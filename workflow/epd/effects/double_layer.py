@@ -1,0 +1,29 @@
+"""Screened electrostatic (electric double layer) repulsion (paper Eqs. 6-8), tabulated per state pair."""
+
+from __future__ import annotations
+
+from .base import Effect
+
+
+class DoubleLayer(Effect):
+    """Screened electrostatics, paper Eqs. 6-7 in SI, per pair of particle states.
+
+    V(h) = 4 pi eps0 eps_r a_i a_j psi_i psi_j exp(-kappa h)/(h + a_i + a_j) (J), psi = zeta(pH) (V),
+    kappa from the ion inventory (Eq. 8; 1/m). Each atom type is a (state bin, size class): the state bin
+    fixes (pH, zeta, kappa); a pair of different bins uses kappa = (kappa_i + kappa_j)/2 (the mean
+    screening of the two environments) and psi_i psi_j. Force held below h = 0 (contact takes over).
+    Tables reach numerics.edl_cutoff_debye Debye lengths (capped by numerics.max_cutoff_nm).
+    """
+
+    name = "double_layer"
+
+    def to_lammps(self, ctx) -> str:
+        lines = ["# state bins (type = bin x size classes + class + 1): pH range, zeta, kappa"]
+        for b in ctx.bins:
+            lines.append(f"#   bin {b.index}: pH {b.ph_lo:.4f}..{b.ph_hi:.4f} (centre {b.ph:.4f}) zeta = "
+                         f"{b.zeta_V * 1e3:.4f} mV, 1/kappa = {1e9 / b.kappa_per_m:.4f} nm")
+        if "van_der_waals" in ctx.names:
+            lines.append("# the EDL term is included in the tables of effect van_der_waals (one table per type pair)")
+        else:
+            lines += ctx.dlvo_pair_coeff_lines(owner=self.name)
+        return self.section("screened electrostatics", lines)

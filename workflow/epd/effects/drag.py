@@ -1,0 +1,29 @@
+"""Stokes drag."""
+
+from __future__ import annotations
+
+from .base import Effect
+
+
+class Drag(Effect):
+    """Stokes drag gamma = 6 pi eta a (kg/s) per size class, F = -gamma v.
+
+    brownian integrator: gamma is the ``gamma_t`` of ``fix brownian`` (fixes section). dem: ``fix viscous``
+    per size class, or, with effect brownian, the damping of ``fix langevin`` (damp = m/gamma).
+    LAMMPS drag unit: picogram/us = 1e-9 kg/s.
+    """
+
+    name = "drag"
+
+    def to_lammps(self, ctx) -> str:
+        lines = []
+        for c in ctx.classes:
+            g = ctx.var(f"gamma_s{c.index}", ctx.lmp.drag_to_lammps(c.gamma), f"6 pi eta a, size class {c.index} "
+                        "(pg/us)")
+            if ctx.integrator == "dem" and "brownian" not in ctx.names:
+                lines.append(f"fix drag_s{c.index} {c.group} viscous {g}")
+        if ctx.integrator == "brownian":
+            lines.append("# applied by fix integrate_s* (fix brownian gamma_t) in the fixes section")
+        elif "brownian" in ctx.names:
+            lines.append("# applied with the thermal noise by fix noise_s* (fix langevin), effect brownian")
+        return self.section("Stokes drag", lines)

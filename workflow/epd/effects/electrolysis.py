@@ -1,0 +1,97 @@
+"""Cathode electrolysis: the Nernst-layer pH model updates every particle's state through the callback."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import lammps_units as U
+from ..physics import electrochem, mobility
+from ..scene import F
+from .base import Effect
+
+
+class Electrolysis(Effect):
+    """Local pH, zeta and kappa from the cathode pH model (paper Eqs. 9-13), every N steps in Python.
+
+    epd.physics.electrochem.local_state(conditions, y, t) gives pH(y, t), kappa(y, t) and the local field
+    E = j/sigma(y, t). The handler sets, for each local atom: d_pH, d_zeta_V = zeta(pH) (V),
+    d_kappa_per_m (1/m) (``fix property/atom``); its atom type = (state bin of pH) x size classes +
+    size class + 1, so its pair tables switch to the bin's (zeta, kappa); and, with effect drift, its
+    electrophoretic charge q = gamma mu(zeta, kappa, a) E(y, t)/(qe2f E_ref). LAMMPS:
+    ``fix epd_callback all external pf/callback N 1`` (N = numerics.callback_interval).
+    """
+
+    name = "electrolysis"
+    requires_any = ("double_layer", "drift")
+    requires_why = "the local pH acts on particles only through their double layer or their drift"
+    parameters = {
+        "profile": F("choice", "linear", "base profile: Eq. 13 (linear Nernst layer) or the exact ierfc solution",
+                     choices=tuple(electrochem.PROFILES)),
+    }
+
+    def to_lammps(self, ctx) -> str:
+        every = ctx.var("callback_every", ctx.data["numerics"]["callback_interval"], "steps between callbacks")
+        ph0 = ctx.var("state_pH0", ctx.data["suspension"]["ph0"], "bulk pH")
+        z0 = ctx.var("state_zeta0", ctx.bins[ctx.bulk_bin].zeta_V, "bulk zeta (V)")
+        k0 = ctx.var("state_kappa0", ctx.bulk_kappa, "bulk kappa (1/m)")
+        ctx.add_property(["fix epd_state all property/atom d_pH d_zeta_V d_kappa_per_m ghost yes"])
+        ctx.add_initial([f"set group all d_pH {ph0}", f"set group all d_zeta_V {z0}",
+                         f"set group all d_kappa_per_m {k0}"])
+        lines = [f"# closure {ctx.data['suspension']['closure']}, profile {self.params['profile']}; pH range "
+                 f"{ctx.bins[0].ph_lo:.4f}..{ctx.bins[-1].ph_hi:.4f} in {len(ctx.bins)} bins",
+                 f"fix epd_callback all external pf/callback {every} 1"]
+        return self.section("cathode pH model (Python callback)", lines)
+
+    def callback(self, ctx):
+        return StateHandler.from_context(ctx)
+
+
+class StateHandler:
+    """Callable ``handler(cb)``: set type, q and d_pH/d_zeta_V/d_kappa_per_m of local atoms from the pH model."""
+
+    def __init__(self, conditions, zeta_curve, edges, n_classes, class_radii_m, gamma, field_ref_lammps, drift,
+                 viscosity, eps_r):
+        self.conditions = conditions
+        self.zeta = zeta_curve
+        self.edges = np.asarray(edges, dtype=float)
+        self.n_classes = int(n_classes)
+        self.radii = np.asarray(class_radii_m, dtype=float)
+        self.gamma = np.asarray(gamma, dtype=float)
+        self.field_ref_lammps = float(field_ref_lammps)
+        self.drift = bool(drift)
+        self.viscosity = viscosity
+        self.eps_r = eps_r
+
+    @classmethod
+    def from_context(cls, ctx):
+        return cls(ctx.conditions, ctx.zeta_curve, ctx.bin_edges, len(ctx.classes), [c.radius_m for c in ctx.classes],
+                   [c.gamma for c in ctx.classes], ctx.field_ref_lammps if ctx.field_ref_lammps else 1.0,
+                   "drift" in ctx.names, ctx.data["suspension"]["viscosity_Pa_s"], ctx.data["suspension"]["eps_r"])
+
+    def state(self, y_m, t_s, radius_m):
+        """(type, q, pH, zeta_V, kappa_per_m) for atoms at heights y_m (m) at time t_s (s)."""
+        st = electrochem.local_state(self.conditions, np.maximum(np.asarray(y_m, dtype=float), 0.0), float(t_s))
+        ph = np.asarray(st.pH, dtype=float)
+        zeta = np.asarray(self.zeta(ph), dtype=float)
+        kappa = np.asarray(st.kappa_per_m, dtype=float)
+        k = len(self.edges) - 1
+        b = np.clip(np.searchsorted(self.edges, ph, side="right") - 1, 0, k - 1)
+        c = np.argmin(np.abs(np.asarray(radius_m)[:, None] - self.radii[None, :]), axis=1)
+        typ = (b * self.n_classes + c + 1).astype(np.int32)
+        q = np.zeros_like(ph)
+        if self.drift:
+            mu = mobility.electrophoretic_mobility(zeta, kappa, self.radii[c], self.viscosity, self.eps_r)
+            q = U.efield_charge_to_lammps(self.gamma[c] * mu * np.asarray(st.field_V_m), self.field_ref_lammps)
+        return typ, q, ph, zeta, kappa
+
+    def __call__(self, cb):
+        n = cb.nlocal
+        if n == 0:
+            return
+        typ, q, ph, zeta, kappa = self.state(cb.x_m[:n, 1], cb.time_s, cb.radius_m[:n])
+        cb.type[:n] = typ
+        if self.drift:
+            cb.q[:n] = q
+        cb.props["d_pH"][:n] = ph
+        cb.props["d_zeta_V"][:n] = zeta
+        cb.props["d_kappa_per_m"][:n] = kappa

@@ -1,0 +1,31 @@
+"""Gravity with buoyancy."""
+
+from __future__ import annotations
+
+import math
+
+from ..scene import F
+from .base import Effect
+
+
+class Gravity(Effect):
+    """Gravity minus buoyancy: F = (rho_p - rho_f) (4/3) pi a^3 g (N), along -y (toward the cathode) or +y.
+
+    ``fix addforce`` per size class (a constant force, so buoyancy is exact and the mass is not used).
+    """
+
+    name = "gravity"
+    parameters = {
+        "g_m_s2": F("float", 9.81, "gravitational acceleration", "m/s^2", 0, 1000),
+        "direction": F("choice", "-y", "direction of gravity", choices=("-y", "+y")),
+    }
+
+    def to_lammps(self, ctx) -> str:
+        sign = -1.0 if self.params["direction"] == "-y" else 1.0
+        drho = ctx.data["particles"]["density_kg_m3"] - ctx.data["suspension"]["fluid_density_kg_m3"]
+        lines = []
+        for c in ctx.classes:
+            f = sign * drho * 4.0 / 3.0 * math.pi * c.radius_m**3 * self.params["g_m_s2"]
+            fv = ctx.var(f"gravity_F_s{c.index}", ctx.lmp.force_to_lammps(f), "net weight, 1e-9 N")
+            lines.append(f"fix gravity_s{c.index} {c.group} addforce 0.0 {fv} 0.0")
+        return self.section("gravity and buoyancy", lines)

@@ -1,0 +1,21 @@
+"""van der Waals attraction between particles (paper Eq. 5), tabulated."""
+
+from __future__ import annotations
+
+from .base import Effect
+
+
+class VanDerWaals(Effect):
+    """Hamaker sphere-sphere attraction, paper Eq. 5, in ``pair_style table`` sections.
+
+    V(h) = -(H/6) [2 a1 a2/(h^2 + 2h(a1+a2)) + 2 a1 a2/(h^2 + 2h(a1+a2) + 4 a1 a2)
+    + ln((h^2 + 2h(a1+a2))/(h^2 + 2h(a1+a2) + 4 a1 a2))], h = r - a1 - a2 (m), H = particles.hamaker_J (J).
+    Below h_min (numerics.h_min_nm) the force is held at F(h_min) and the energy continued linearly
+    (epd.physics.dlvo). Tables end at numerics.vdw_cutoff_nm (at least). With double_layer, one table per
+    type pair holds vdW + EDL; LAMMPS units: r um, E 1e-15 J, F 1e-9 N.
+    """
+
+    name = "van_der_waals"
+
+    def to_lammps(self, ctx) -> str:
+        return self.section("pair tables", ctx.dlvo_pair_coeff_lines(owner=self.name))

@@ -1,0 +1,567 @@
+"""Scenes: what is simulated, as a strictly validated YAML file.
+
+A scene file is read with ``yaml.safe_load`` and checked against :data:`SCHEMA` (declared here in
+code, the single source of truth; docs/scenes.md is generated from it by
+:func:`scene_reference_markdown` and kept in sync by a test). Every problem raises one
+:class:`epd.errors.InputError` whose one-line message names the key path (``numerics.dt_s``),
+the value and the allowed range. Unknown keys, wrong types and out-of-range values are refused;
+missing keys take their default (the paper's Table I where it has one). Only typed, validated
+values reach a deck: strings that end up in LAMMPS commands are names matched against
+``[A-Za-z0-9_-]`` or fixed choices, so no command can be injected through a scene.
+
+Sections (units are in the key names; see docs/scenes.md for every key):
+
+- ``particles``: count, radius (one size, or ``size_classes``: a few radii with number fractions),
+  density, Hamaker constant, Young's modulus, Poisson ratio, zeta(pH) curve CSV, optional explicit
+  initial positions.
+- ``suspension``: initial pH, Mg(OH)2 concentration, temperature, viscosity, permittivity, fluid density.
+- ``process``: current density and duration (the simulated time).
+- ``domain``: dimension (2 or 3), box size, the initial suspension region (lower edge and area or
+  volume fraction; its height follows from the particle count), boundaries. The cathode is the
+  plane y = 0; x (and z in 3D) are periodic; the top y = Ly is a reflecting wall.
+- ``effects``: list of effect names (see :mod:`epd.effects`), each either a name or a one-key
+  mapping ``{name: {parameter: value}}``.
+- ``integrator``: ``brownian`` (overdamped) or ``dem`` (inertial Newton + drag, paper Eqs. 1-3).
+- ``numerics``: time step (or ``auto``), table tolerance, h_min, cutoffs, contact softening, number
+  of state bins, callback interval, seed.
+- ``outputs``: dump, restart and thermo intervals (seconds of simulated time).
+
+Example::
+
+    scene = load_scene("workflow/epd/scenes/default.yaml")
+    scene.name, scene.sha256, scene.to_dict()["numerics"]["dt_s"]
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from . import constants as C
+from .errors import InputError
+
+NAME_RE = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
+TEXT_RE = re.compile(r"^[A-Za-z0-9 _.,;:()+/=%-]{0,200}$")
+SCENES_DIR = Path(__file__).resolve().parent / "scenes"
+
+
+@dataclass(frozen=True)
+class Field:
+    """One scene key: its kind, default, allowed range and documentation.
+
+    kind: "int" | "float" | "bool" | "name" | "text" | "choice" | "float_or_auto" | "path_or_default"
+    | "vector" (list of floats of length in ``length``).
+    """
+
+    kind: str
+    default: Any
+    doc: str
+    unit: str = ""
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    choices: tuple = ()
+    length: tuple = ()
+    nullable: bool = False
+
+    def allowed(self) -> str:
+        if self.kind in ("choice",):
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.kind == "bool":
+            return "true or false"
+        if self.kind == "name":
+            return "a name of 1-64 characters from [A-Za-z0-9_-]"
+        if self.kind == "text":
+            return "one line of at most 200 characters from [A-Za-z0-9 _.,;:()+/=%-]"
+        if self.kind == "path_or_default":
+            return "'default' or a path to a CSV file with columns pH,zeta_mV"
+        rng = self._range()
+        if self.kind == "vector":
+            n = " or ".join(str(k) for k in self.length)
+            return f"a list of {n} numbers, each {rng}"
+        base = {"int": "an integer", "float": "a number", "float_or_auto": "'auto' or a number"}[self.kind]
+        return f"{base} {rng}".strip() + (" or null" if self.nullable else "")
+
+    def _range(self) -> str:
+        u = f" {self.unit}" if self.unit else ""
+        if self.lo is not None and self.hi is not None:
+            op = "<" if self.lo_open else "<="
+            return f"in {self.lo:g} {op} x <= {self.hi:g}{u}"
+        if self.lo is not None:
+            return f"{'>' if self.lo_open else '>='} {self.lo:g}{u}"
+        if self.hi is not None:
+            return f"<= {self.hi:g}{u}"
+        return ""
+
+    def check(self, path: str, value):
+        """Return the validated value (ints as int, floats as float) or raise InputError."""
+        if value is None and self.nullable:
+            return None
+        k = self.kind
+        if k == "bool":
+            if not isinstance(value, bool):
+                raise InputError(path, value, self.allowed())
+            return value
+        if k == "choice":
+            if not isinstance(value, str) or value not in self.choices:
+                raise InputError(path, value, self.allowed())
+            return value
+        if k == "name":
+            if not isinstance(value, str) or not NAME_RE.match(value):
+                raise InputError(path, value, self.allowed())
+            return value
+        if k == "text":
+            if not isinstance(value, str) or not TEXT_RE.match(value):
+                raise InputError(path, value, self.allowed())
+            return value
+        if k == "path_or_default":
+            if not isinstance(value, str) or not value or "\n" in value:
+                raise InputError(path, value, self.allowed())
+            return value
+        if k == "float_or_auto" and value == "auto":
+            return "auto"
+        if k == "vector":
+            if not isinstance(value, list) or len(value) not in self.length:
+                raise InputError(path, value, self.allowed())
+            return [self._number(f"{path}[{i}]", v, float) for i, v in enumerate(value)]
+        if k == "int":
+            return self._number(path, value, int)
+        return self._number(path, value, float)
+
+    def _number(self, path, value, typ):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError(path, value, self.allowed())
+        if typ is int:
+            if isinstance(value, float):
+                if not value.is_integer():
+                    raise InputError(path, value, self.allowed())
+            v = int(value)
+        else:
+            v = float(value)
+            if not math.isfinite(v):
+                raise InputError(path, value, self.allowed())
+        if self.lo is not None and (v < self.lo or (self.lo_open and v == self.lo)):
+            raise InputError(path, value, self.allowed())
+        if self.hi is not None and v > self.hi:
+            raise InputError(path, value, self.allowed())
+        return v
+
+
+def F(kind, default, doc, unit="", lo=None, hi=None, **kw) -> Field:  # noqa: N802 - short declarations
+    return Field(kind, default, doc, unit, lo, hi, **kw)
+
+
+DEFAULT_EFFECTS = ["van_der_waals", "double_layer", "contact", "drag", "brownian", "drift", "electrolysis",
+                   "electrode"]
+
+#: The scene schema: section -> key -> Field. ``particles.size_classes``, ``particles.positions_um``,
+#: ``domain.suspension``, ``domain.boundaries`` and ``effects`` are structured and validated below.
+SCHEMA: dict[str, dict[str, Field]] = {
+    "particles": {
+        "count": F("int", 300, "number of particles", "", 1, 200000),
+        "radius_nm": F("float", C.ZRO2_RADIUS * 1e9, "particle radius (one size; ignored when size_classes is set)",
+                       "nm", 10, 1e5),
+        "density_kg_m3": F("float", C.ZRO2_DENSITY, "particle density", "kg/m^3", 100, 30000),
+        "hamaker_J": F("float", C.ZRO2_HAMAKER, "Hamaker constant particle/water/particle (attractive)", "J",
+                       0, 1e-18),
+        "young_GPa": F("float", C.ZRO2_YOUNG * 1e-9, "Young's modulus (before numerics.contact_softening)",
+                       "GPa", 1e-3, 2000),
+        "poisson": F("float", C.ZRO2_POISSON, "Poisson ratio", "", 0, 0.49),
+        "zeta_csv": F("path_or_default", "default",
+                      "zeta(pH) curve: 'default' (potentials/zeta_ZrO2_paper_fig1.csv) or a CSV path "
+                      "(relative to the scene file)"),
+    },
+    "suspension": {
+        "ph0": F("float", 4.0, "initial (bulk) pH", "", 1.0, 13.0),
+        "mg_mM": F("float", 0.02, "dissolved Mg(OH)2 (mmol/l = mol/m^3)", "mM", 0, 1000),
+        "temperature_K": F("float", C.TEMPERATURE, "temperature", "K", 250, 400),
+        "viscosity_Pa_s": F("float", C.WATER_VISCOSITY, "solvent viscosity", "Pa s", 1e-5, 10),
+        "eps_r": F("float", C.WATER_EPS_R, "solvent relative permittivity", "", 1, 200),
+        "fluid_density_kg_m3": F("float", 997.0, "solvent density (buoyancy)", "kg/m^3", 100, 30000),
+        "closure": F("choice", "paper", "ion inventory closure (bulk kappa and the pH model): the paper's printed "
+                     "one or water equilibrium (epd.physics.electrochem)", choices=("paper", "equilibrium")),
+    },
+    "process": {
+        "current_density_mA_cm2": F("float", 0.2, "galvanostatic current density at the cathode", "mA/cm^2",
+                                    0, 20),
+        "duration_s": F("float", 2.0, "simulated time (the time of current)", "s", 0, 1e4, lo_open=True),
+    },
+    "domain": {
+        "dimension": F("int", 2, "2 (particles in the plane z = 0) or 3", "", 2, 3),
+        "size_um": F("vector", [40.0, 60.0], "box size [Lx, Ly] (2D) or [Lx, Ly, Lz] (3D); y is the distance "
+                     "from the cathode", "um", 0.5, 1e4, length=(2, 3)),
+    },
+    "integrator": {
+        "style": F("choice", "brownian", "brownian: overdamped (fix brownian); dem: inertial Newton with drag "
+                   "(fix nve/sphere + viscous/langevin), paper Eqs. 1-3", choices=("brownian", "dem")),
+    },
+    "numerics": {
+        "dt_s": F("float_or_auto", "auto", "time step; 'auto' picks dt_safety x the smallest limit", "s",
+                  1e-15, 1e-2),
+        "dt_safety": F("float", 0.5, "fraction of the smallest stability limit that 'auto' uses", "", 0.01, 1.0),
+        "table_tolerance": F("float", 1e-3, "relative force tolerance of the DLVO tables (where |F| > floor)",
+                             "", 1e-7, 0.1),
+        "table_max_points": F("int", 20000, "largest number of points per table", "", 100, 200000),
+        "table_inner_overlap": F("float", 0.02, "tables start at r = (a_i + a_j)(1 - this): the deepest overlap "
+                                 "allowed before LAMMPS stops", "", 0.001, 0.5),
+        "h_min_nm": F("float", C.H_MIN_DEFAULT * 1e9, "minimum surface separation: vdW (and EDL) force held below "
+                      "it", "nm", 0.01, 100),
+        "vdw_cutoff_nm": F("float", 100.0, "surface separation at which the tables end (at least)", "nm", 1, 1e5),
+        "edl_cutoff_debye": F("float", 10.0, "tables reach at least this many Debye lengths beyond contact", "",
+                              1, 100),
+        "max_cutoff_nm": F("float", 2000.0, "cap on the table range beyond contact", "nm", 1, 1e5),
+        "contact_softening": F("float", 1.0, "Young's modulus used = young_GPa x this (explicit, reported in the "
+                               "deck header)", "", 1e-12, 1.0),
+        "state_bins": F("int", 8, "K: pH bins of the per-particle state (electrolysis); atom types = K x size "
+                        "classes", "", 1, 64),
+        "callback_interval": F("int", 100, "steps between electrolysis callbacks", "steps", 1, 1000000),
+        "seed": F("int", 12345, "random seed (placement, noise)", "", 1, 2**31 - 1),
+        "min_gap_nm": F("float", 5.0, "smallest surface gap between initially placed particles", "nm", 0, 1e4),
+        "neighbor_skin_nm": F("float", 50.0, "neighbor-list skin", "nm", 1, 1e5),
+    },
+    "outputs": {
+        "dump_interval_s": F("float", 0.02, "simulated time between dump frames", "s", 0, 1e4, lo_open=True),
+        "restart_interval_s": F("float", 0.2, "simulated time between restart files (the driver writes them)", "s",
+                                0, 1e4, lo_open=True),
+        "thermo_interval_s": F("float", 0.02, "simulated time between thermo lines", "s", 0, 1e4, lo_open=True),
+    },
+}
+
+TOP_LEVEL = {
+    "name": F("name", None, "scene name (used for folders and run.json)"),
+    "description": F("text", "", "one-line description"),
+}
+
+SIZE_CLASS = {
+    "radius_nm": F("float", None, "radius of this size class", "nm", 10, 1e5),
+    "fraction": F("float", None, "number fraction of this class (fractions sum to 1)", "", 0, 1, lo_open=True),
+}
+SUSPENSION_REGION = {
+    "y_min_um": F("float", 1.0, "lower edge of the initial suspension (distance from the cathode)", "um", 0, 1e4),
+    "fraction": F("float", 0.1, "area (2D) or volume (3D) fraction of the initial suspension; its height follows "
+                  "from the count", "", 0, 0.5, lo_open=True),
+}
+BOUNDARIES = {
+    "x": F("choice", "periodic", "x boundary", choices=("periodic",)),
+    "z": F("choice", "periodic", "z boundary (3D)", choices=("periodic",)),
+    "top": F("choice", "reflect", "the wall at y = Ly", choices=("reflect",)),
+}
+MAX_SIZE_CLASSES = 8
+
+
+def _unknown(path: str, data: dict, known) -> None:
+    for k in data:
+        if k not in known:
+            raise InputError(f"{path}.{k}" if path else str(k), data[k],
+                             f"unknown key; allowed keys: {', '.join(sorted(known))}")
+
+
+def _mapping(path, value) -> dict:
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise InputError(path, value, "a mapping of keys to values")
+    for k in value:
+        if not isinstance(k, str):
+            raise InputError(path, k, "string keys")
+    return value
+
+
+def _section(path, data, spec: dict[str, Field]) -> dict:
+    data = _mapping(path, data)
+    _unknown(path, data, spec)
+    out = {}
+    for key, fld in spec.items():
+        p = f"{path}.{key}" if path else key
+        if key in data:
+            out[key] = fld.check(p, data[key])
+        else:
+            out[key] = copy.deepcopy(fld.default)
+    return out
+
+
+def _validate_effects(value, integrator: str) -> list[dict]:
+    from .effects import REGISTRY  # noqa: PLC0415 - effects import scene Fields
+
+    if value is None:
+        value = list(DEFAULT_EFFECTS)
+    if not isinstance(value, list):
+        raise InputError("effects", value, "a list of effect names: " + ", ".join(REGISTRY))
+    out, seen = [], set()
+    for i, item in enumerate(value):
+        path = f"effects[{i}]"
+        if isinstance(item, str):
+            name, params = item, {}
+        elif isinstance(item, dict) and len(item) == 1:
+            name, params = next(iter(item.items()))
+            params = _mapping(f"effects.{name}", params)
+        else:
+            raise InputError(path, item, "an effect name or a one-key mapping {name: {parameter: value}}")
+        if name not in REGISTRY:
+            raise InputError(path, name, "one of " + ", ".join(REGISTRY))
+        if name in seen:
+            raise InputError(path, name, "each effect at most once")
+        seen.add(name)
+        cls = REGISTRY[name]
+        out.append({name: _section(f"effects.{name}", params, cls.parameters)})
+    names = [next(iter(e)) for e in out]
+    for n in names:
+        REGISTRY[n].check_requirements(names, integrator)
+    return out
+
+
+def _validate(raw: dict, base_dir: Path | None) -> dict:
+    raw = _mapping("", raw)
+    known = set(TOP_LEVEL) | set(SCHEMA) | {"effects"}
+    _unknown("", raw, known)
+    if "name" not in raw:
+        raise InputError("name", None, TOP_LEVEL["name"].allowed() + " (required)")
+    doc = {"name": TOP_LEVEL["name"].check("name", raw["name"]),
+           "description": TOP_LEVEL["description"].check("description", raw.get("description", ""))}
+
+    # particles: plain keys plus size_classes / positions_um
+    praw = dict(_mapping("particles", raw.get("particles")))
+    size_classes = praw.pop("size_classes", None)
+    positions = praw.pop("positions_um", None)
+    _unknown("particles", praw, set(SCHEMA["particles"]) | {"size_classes", "positions_um"})
+    particles = _section("particles", praw, SCHEMA["particles"])
+    if size_classes is None:
+        particles["size_classes"] = [{"radius_nm": particles["radius_nm"], "fraction": 1.0}]
+    else:
+        if not isinstance(size_classes, list) or not 1 <= len(size_classes) <= MAX_SIZE_CLASSES:
+            raise InputError("particles.size_classes", size_classes,
+                             f"a list of 1..{MAX_SIZE_CLASSES} mappings {{radius_nm, fraction}}")
+        classes = []
+        for i, sc in enumerate(size_classes):
+            p = f"particles.size_classes[{i}]"
+            sc = _mapping(p, sc)
+            _unknown(p, sc, SIZE_CLASS)
+            for key in SIZE_CLASS:
+                if key not in sc:
+                    raise InputError(f"{p}.{key}", None, SIZE_CLASS[key].allowed() + " (required)")
+            classes.append({k: SIZE_CLASS[k].check(f"{p}.{k}", sc[k]) for k in SIZE_CLASS})
+        total = sum(c["fraction"] for c in classes)
+        if abs(total - 1.0) > 1e-6:
+            raise InputError("particles.size_classes", [c["fraction"] for c in classes],
+                             "fractions that sum to 1 (within 1e-6)")
+        radii = [c["radius_nm"] for c in classes]
+        if len(set(radii)) != len(radii):
+            raise InputError("particles.size_classes", radii, "distinct radii")
+        particles["size_classes"] = classes
+    doc["particles"] = particles
+
+    doc["suspension"] = _section("suspension", raw.get("suspension"), SCHEMA["suspension"])
+    doc["process"] = _section("process", raw.get("process"), SCHEMA["process"])
+
+    draw = dict(_mapping("domain", raw.get("domain")))
+    region = draw.pop("suspension", None)
+    bounds = draw.pop("boundaries", None)
+    _unknown("domain", draw, set(SCHEMA["domain"]) | {"suspension", "boundaries"})
+    domain = _section("domain", draw, SCHEMA["domain"])
+    domain["suspension"] = _section("domain.suspension", region, SUSPENSION_REGION)
+    domain["boundaries"] = _section("domain.boundaries", bounds, BOUNDARIES)
+    dim = domain["dimension"]
+    if "size_um" not in draw:
+        domain["size_um"] = [40.0, 60.0] if dim == 2 else [20.0, 40.0, 20.0]
+    if len(domain["size_um"]) != dim:
+        raise InputError("domain.size_um", domain["size_um"], f"{dim} numbers for dimension {dim}")
+    if dim == 3 and domain["suspension"]["fraction"] > 0.35:
+        raise InputError("domain.suspension.fraction", domain["suspension"]["fraction"],
+                         "in 0 < x <= 0.35 in 3D (random sequential placement)")
+    doc["domain"] = domain
+
+    irow = raw.get("integrator", "brownian")
+    if isinstance(irow, str):
+        irow = {"style": irow}
+    doc["integrator"] = _section("integrator", irow, SCHEMA["integrator"])["style"]
+    doc["numerics"] = _section("numerics", raw.get("numerics"), SCHEMA["numerics"])
+    doc["outputs"] = _section("outputs", raw.get("outputs"), SCHEMA["outputs"])
+    doc["effects"] = _validate_effects(raw.get("effects"), doc["integrator"])
+
+    # explicit positions
+    if positions is not None:  # (null = random placement)
+        n = particles["count"]
+        if not isinstance(positions, list) or len(positions) != n:
+            raise InputError("particles.positions_um", positions, f"a list of particles.count = {n} points [x, y(, z)]")
+        vec = Field("vector", None, "", "um", -1e6, 1e6, length=(dim,))
+        particles["positions_um"] = [vec.check(f"particles.positions_um[{i}]", p) for i, p in enumerate(positions)]
+        if len(particles["size_classes"]) != 1:
+            raise InputError("particles.positions_um", "given", "only with a single particle size")
+    else:
+        particles["positions_um"] = None
+
+    # zeta curve path: resolved relative to the scene file and stored absolute (to_dict() reloads)
+    if particles["zeta_csv"] != "default":
+        p = Path(particles["zeta_csv"])
+        if not p.is_absolute() and base_dir is not None:
+            p = base_dir / p
+        if not p.is_file():
+            raise InputError("particles.zeta_csv", particles["zeta_csv"], "'default' or an existing CSV file")
+        particles["zeta_csv"] = str(p.resolve())
+    _check_geometry(doc)
+    return doc
+
+
+def _check_geometry(doc: dict) -> None:
+    dom, part = doc["domain"], doc["particles"]
+    size = dom["size_um"]
+    a_max = max(c["radius_nm"] for c in part["size_classes"]) * 1e-3
+    if min(size) < 4 * a_max:
+        raise InputError("domain.size_um", size, f"every side >= 4 x the largest radius = {4 * a_max:g} um")
+    if part["positions_um"] is not None:
+        for i, p in enumerate(part["positions_um"]):
+            for d, (x, L) in enumerate(zip(p, size, strict=True)):
+                lo = a_max if d == 1 else 0.0
+                if not (lo <= x <= L - (a_max if d == 1 else 0.0)):
+                    raise InputError(f"particles.positions_um[{i}][{d}]", x,
+                                     f"in {lo:g} <= x <= {L - (a_max if d == 1 else 0.0):g} um (inside the box)")
+        return
+    y0 = dom["suspension"]["y_min_um"]
+    h = region_height_um(doc)
+    if y0 < a_max or y0 + h > size[1] - a_max:
+        raise InputError("domain.suspension.fraction", dom["suspension"]["fraction"],
+                         f"a region that fits: {part['count']} particles at this fraction need y from {y0:g} to "
+                         f"{y0 + h:.4g} um, the box allows {a_max:g}..{size[1] - a_max:g} um (raise the fraction, "
+                         "lower the count or enlarge domain.size_um)")
+
+
+def particle_area_or_volume_um(doc: dict) -> float:
+    """Mean area (2D, pi a^2) or volume (3D) of one particle in um^2 / um^3."""
+    dim = doc["domain"]["dimension"]
+    tot = 0.0
+    for c in doc["particles"]["size_classes"]:
+        a = c["radius_nm"] * 1e-3
+        tot += c["fraction"] * (math.pi * a * a if dim == 2 else 4.0 / 3.0 * math.pi * a**3)
+    return tot
+
+
+def region_height_um(doc: dict) -> float:
+    """Height of the initial suspension region (um): count x particle size / (fraction x cross-section)."""
+    dom = doc["domain"]
+    size = dom["size_um"]
+    cross = size[0] if dom["dimension"] == 2 else size[0] * size[2]
+    return doc["particles"]["count"] * particle_area_or_volume_um(doc) / (dom["suspension"]["fraction"] * cross)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene. ``data`` is the canonical dict (every key present, defaults filled)."""
+
+    data: dict = field(repr=False)
+    source: str = "inline"
+
+    @property
+    def name(self) -> str:
+        return self.data["name"]
+
+    @property
+    def sha256(self) -> str:
+        """SHA-256 of the canonical JSON of the validated scene (sorted keys)."""
+        return hashlib.sha256(canonical_json(self.data).encode()).hexdigest()
+
+    def to_dict(self) -> dict:
+        return copy.deepcopy(self.data)
+
+    @property
+    def effect_names(self) -> list[str]:
+        return [next(iter(e)) for e in self.data["effects"]]
+
+    def effect_parameters(self, name: str) -> dict:
+        for e in self.data["effects"]:
+            if name in e:
+                return dict(e[name])
+        raise KeyError(name)
+
+    def __repr__(self):
+        return f"Scene(name={self.name!r}, sha256={self.sha256[:12]}..., source={self.source!r})"
+
+
+def canonical_json(d: dict) -> str:
+    return json.dumps(_canonical(d), sort_keys=True, separators=(",", ":"))
+
+
+def _canonical(d):
+    if isinstance(d, dict):
+        return {k: _canonical(v) for k, v in d.items()}
+    if isinstance(d, list):
+        return [_canonical(v) for v in d]
+    return d
+
+
+def scene_from_dict(raw: dict, base_dir: str | Path | None = None, source: str = "inline") -> Scene:
+    """Validate a scene given as a dict (the parsed YAML) and return a :class:`Scene`."""
+    return Scene(_validate(copy.deepcopy(raw), Path(base_dir) if base_dir is not None else None), source)
+
+
+def load_scene(path_or_name) -> Scene:
+    """Load and validate a scene from a YAML file path, or a shipped scene by name (``default``)."""
+    p = Path(path_or_name)
+    if not p.exists() and NAME_RE.match(str(path_or_name)) and (SCENES_DIR / f"{path_or_name}.yaml").is_file():
+        p = SCENES_DIR / f"{path_or_name}.yaml"
+    if not p.is_file():
+        shipped = ", ".join(sorted(q.stem for q in SCENES_DIR.glob("*.yaml")))
+        raise InputError("scene", str(path_or_name), f"an existing YAML file or a shipped scene name ({shipped})")
+    try:
+        raw = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        line = getattr(getattr(exc, "problem_mark", None), "line", None)
+        where = f" (line {line + 1})" if line is not None else ""
+        raise InputError("scene", str(p), f"valid YAML{where}: {str(exc).splitlines()[0]}") from None
+    return scene_from_dict(raw, base_dir=p.parent, source=str(p))
+
+
+def shipped_scenes() -> list[str]:
+    return sorted(q.stem for q in SCENES_DIR.glob("*.yaml"))
+
+
+def scene_reference_markdown() -> str:
+    """docs/scenes.md: every scene key with unit, default and allowed range."""
+    from .effects import REGISTRY  # noqa: PLC0415
+
+    def rows(prefix, spec):
+        out = []
+        for k, f in spec.items():
+            d = "(required)" if f.default is None and f.kind == "name" else json.dumps(f.default)
+            out.append(f"| `{prefix}{k}` | {f.unit or '-'} | {d} | {f.allowed()} | {f.doc} |")
+        return out
+
+    head = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
+    lines = ["# Scene reference", "",
+             "Generated from `epd.scene.SCHEMA` by `epd.scene.scene_reference_markdown()` "
+             "(tests/test_scene.py keeps this file in sync). A scene is YAML; unknown keys, wrong types and "
+             "out-of-range values are refused with the key path, the value and the allowed range.", "",
+             "Shipped scenes: " + ", ".join(f"`{s}`" for s in shipped_scenes()) + " (workflow/epd/scenes/).", "",
+             "## Top level", ""] + head + rows("", TOP_LEVEL)
+    for sec, spec in SCHEMA.items():
+        lines += ["", f"## {sec}", ""]
+        if sec == "integrator":
+            lines += ["`integrator: brownian` or `integrator: {style: dem}`.", ""]
+        lines += head + rows(f"{sec}.", spec)
+        if sec == "particles":
+            lines += rows("particles.size_classes[i].", SIZE_CLASS)
+            lines += ["| `particles.positions_um` | um | null | a list of `count` points [x, y(, z)] inside the box, "
+                      "no overlaps (overlaps are refused) | explicit initial positions (single size only); "
+                      "otherwise random sequential placement, no overlaps, from numerics.seed |"]
+        if sec == "domain":
+            lines += rows("domain.suspension.", SUSPENSION_REGION) + rows("domain.boundaries.", BOUNDARIES)
+    lines += ["", "## effects", "",
+              "A list; each item is a name or `{name: {parameter: value}}`. Default: "
+              + ", ".join(f"`{e}`" for e in DEFAULT_EFFECTS) + ".", ""]
+    for name, cls in REGISTRY.items():
+        summary = (cls.__doc__ or "").strip().splitlines()[0]
+        lines += [f"### `{name}`", "", summary, ""]
+        if cls.requires or cls.requires_any:
+            req = ", ".join(cls.requires) + (" one of " + "/".join(cls.requires_any) if cls.requires_any else "")
+            lines += [f"Requires: {req}.", ""]
+        if cls.parameters:
+            lines += head + rows(f"effects.{name}.", cls.parameters)
+            lines += [""]
+    return "\n".join(lines).rstrip() + "\n"
