@@ -96,8 +96,9 @@ def test_context_fields_views_and_props(tmp_path):
                      extra="fix state all property/atom d_pH\n")
     res = run_deck(deck, tmp_path / "r", progress=False, comm=None, chunk_steps=1000)
     steps = [s for s, _, _ in seen]
-    # every 20 steps; the last step once more after the driver's rewind at the end of the run
-    assert steps[:6] == [0, 20, 40, 60, 80, 100]
+    # every 20 steps; the first and the last step once more after the driver's rewind at the
+    # zero-length first chunk and at the end of the run
+    assert steps == [0, 0, 20, 40, 60, 80, 100, 100]
     for s, _, t in seen:
         assert t == pytest.approx(s * 2e-6, rel=1e-12)
     np.testing.assert_allclose(res.final["q"], -0.1, rtol=1e-12)

@@ -81,6 +81,8 @@ _INSTABILITY = (
     "too many atoms",
     "not a number",
     "non-finite",
+    "wall surface",
+    "table inner cutoff",
 )
 
 
@@ -271,11 +273,12 @@ class _Driver:
         tag = np.array(lmp.numpy.extract_atom("id", nelem=n), dtype=np.int64)
         x = np.array(lmp.numpy.extract_atom("x", nelem=n, dim=3), dtype=float).reshape(n, 3)
         r = np.array(lmp.numpy.extract_atom("radius", nelem=n), dtype=float)
-        return tag, x, r
+        f = np.array(lmp.numpy.extract_atom("f", nelem=n, dim=3), dtype=float).reshape(n, 3)
+        return tag, x, r, f
 
     def gathered_state(self, extra=("type", "q")) -> dict:
         """Tag-sorted global arrays of id, x, radius (+ type, q), on every rank."""
-        tag, x, r = self.local_state()
+        tag, x, r, _ = self.local_state()
         n = len(tag)
         cols = {"id": tag, "x": x, "radius": r}
         for name in extra:
@@ -324,23 +327,42 @@ class _Driver:
         return tuple(np.concatenate(self.comm.allgather(a)) for a in state)
 
     def diagnose(self, step: int, kind: str, message: str = "") -> str:
-        """The likely cause of a failure, from the last good state and the deck's limits."""
+        """The likely cause of a failure, from the deck's limits, LAMMPS' message and the last good state.
+
+        In this order: a time step over the deck's stability limit (``deck.dt_limit_s`` when the
+        deck provides it); a particle at or behind the cathode wall (LAMMPS' wall error, or lost
+        particles that were at or heading for y = 0); particles overlapping in the initial
+        configuration (failure in the first chunk); otherwise a time step too large for the
+        stiffest interaction.
+        """
         dt = self.dt_s
         limit = getattr(self.deck, "dt_limit_s", None)
+        limit = float(limit) if limit is not None else None
         try:
             good = self._gather(self._good)
             initial = self._gather(self._initial)
             now = self._gather(self.local_state())
         except Exception:  # noqa: BLE001 - diagnosis must not hide the failure
             good = initial = now = None
-        if limit is not None and dt > float(limit):
+        if limit is not None and dt > limit:
             return (
-                f"time step too large for the stiffest interaction: limit {float(limit):.3g} s, "
-                f"dt = {dt:.3g} s; try {0.5 * float(limit):.3g} s"
+                f"time step too large for the stiffest interaction: limit {limit:.3g} s, "
+                f"dt = {dt:.3g} s; try {0.5 * limit:.3g} s"
             )
-        if initial is not None and step - self.first_step <= max(1000, 2 * int(self.deck.thermo_every or 0)):
+        cathode = (
+            "particles rammed into the cathode (y = 0): the field is too strong for the contact "
+            "softening; lower the current density or the time step, or stiffen the contact/wall"
+        )
+        low = message.lower()
+        if "wall" in low and ("inside" in low or "surface" in low):
+            return cathode
+        if "table inner cutoff" in low:
+            return ("two particles came closer than the pair table's inner cutoff: overlapping particles or "
+                    f"a time step too large for the contact (dt = {dt:.3g} s); lower h_min or the time step")
+        first_chunk = self._good_step == self.first_step
+        if initial is not None and first_chunk:
             pair = _worst_overlap(initial[1], initial[2], self.box())
-            if pair is not None and pair[2] > 0.05:
+            if pair is not None and pair[2] > 0.5:
                 i, j, frac = pair
                 return (
                     f"particles overlap in the initial configuration (ids {int(initial[0][i])} and "
@@ -348,24 +370,24 @@ class _Driver:
                     "place them apart or soften the contact"
                 )
         if good is not None:
-            tag_g, x_g, r_g = good
+            tag_g, x_g, r_g, f_g = good
+            ylo = self.box()[0][1]
             lost = np.ones(len(tag_g), bool)
             if now is not None:
-                tag_n, x_n, _ = now
+                tag_n, x_n, _, _ = now
                 finite = np.isfinite(x_n).all(axis=1)
-                ok = tag_n[finite & (x_n[:, 1] >= self.box()[0][1])]
+                ok = tag_n[finite & (x_n[:, 1] >= ylo)]
                 lost = ~np.isin(tag_g, ok)
             if lost.any():
-                near = x_g[lost, 1] < self.box()[0][1] + 2.5 * r_g[lost]
-                if near.mean() > 0.5:
-                    return (
-                        "particles rammed into the cathode (y = 0): the field is too strong for the "
-                        "contact softening; lower the current density or the time step, or stiffen the wall"
-                    )
-        base = "time step too large for the contact stiffness"
+                near = x_g[lost, 1] < ylo + 2.5 * r_g[lost]
+                fy, fx = f_g[lost, 1], np.abs(f_g[lost, 0])
+                heading = (fy < 0) & (-fy > 2.0 * fx)
+                if near.mean() > 0.5 or heading.mean() > 0.8:
+                    return cathode
+        base = "time step too large for the contact stiffness or the DLVO well"
         if limit is not None:
-            return f"{base} or the DLVO well: limit {float(limit):.3g} s, dt = {dt:.3g} s; try {0.5 * dt:.3g} s"
-        return f"{base} or the DLVO well (dt = {dt:.3g} s): try {dt / 10:.3g} s"
+            return f"{base}: limit {limit:.3g} s, dt = {dt:.3g} s; try {0.5 * min(dt, limit):.3g} s"
+        return f"{base} (dt = {dt:.3g} s): try {dt / 10:.3g} s"
 
     def box(self):
         boxlo, boxhi, _xy, _yz, _xz, periodicity, _ = self.lmp.extract_box()
@@ -432,7 +454,8 @@ class _Driver:
     def run_steps(self, stop: int) -> RunResult:
         lmp = self.lmp
         start = self.step
-        ends = chunk_ends(start, stop, int(self.deck.restart_every or 0), self.chunk_length())
+        # a zero-length first chunk computes the initial forces (checked, and kept for diagnosis)
+        ends = [start, *chunk_ends(start, stop, int(self.deck.restart_every or 0), self.chunk_length())]
         bar = _progress_bar(self.progress, stop - start, self.name)
         t0 = time.perf_counter()
         try:
@@ -452,7 +475,8 @@ class _Driver:
                     raise self.error(step, f"LAMMPS: {msg}", "see log.lammps") from None
                 self.step = end
                 self.check(end)
-                restart_due = end == stop or (self.deck.restart_every and end % self.deck.restart_every == 0)
+                restart_due = end > start and (
+                    end == stop or bool(self.deck.restart_every and end % self.deck.restart_every == 0))
                 rewound = self.dispatcher.rewind(end) if self.dispatcher is not None else False
                 if restart_due:
                     self.write_restart(end)
