@@ -117,6 +117,7 @@ def mini_deck(
     name: str = "mini",
     dt_limit_s: float | None = None,
     extra: str = "",
+    processors: str = "",
 ) -> MiniDeck:
     """A small real 2D deck (the driver's test double of ``epd.deck.build_deck``)."""
     pos = grid_positions(n, lx, ly, spacing, y0, jitter, seed) if positions is None else np.asarray(positions)
@@ -148,6 +149,7 @@ atom_style hybrid sphere charge
 dimension 2
 boundary p f p
 atom_modify map array
+{f"processors {processors}" if processors else ""}
 region box block 0 {lx} 0 {ly} -0.5 0.5
 create_box 2 box
 {atoms}

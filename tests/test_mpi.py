@@ -1,0 +1,114 @@
+"""epd.run under MPI: 2 ranks end where 1 rank ends (no noise), with the callback active.
+
+Run as a script under mpirun by the tests (``python tests/test_mpi.py mini OUT``).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+HERE = Path(__file__).resolve().parent
+
+
+def _mini(**kw):
+    sys.path.insert(0, str(HERE))
+    from test_run import mini_deck, y_band_handler
+
+    # split along x so that pairs and type changes cross the rank boundary and the periodic one
+    return mini_deck(n=120, lx=24.0, ly=30.0, push=0.02, n_steps=600, restart_every=300, callback_every=10,
+                     handlers=[y_band_handler(2.5e-6)], processors="* 1 1", **kw)
+
+
+def _mpirun(args, timeout=120):
+    from epd.run import mpirun_command
+
+    cmd, env = mpirun_command(2, [])
+    cmd = cmd[: cmd.index(sys.executable) + 1] + args
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout, check=False)
+
+
+def _restart_positions(path):
+    from epd.lammps_runtime import new_lammps
+
+    lmp = new_lammps()
+    lmp.command(f"read_restart {path}")
+    n = lmp.extract_global("nlocal")
+    tag = np.array(lmp.numpy.extract_atom("id", nelem=n))
+    x = np.array(lmp.numpy.extract_atom("x", nelem=n, dim=3))
+    typ = np.array(lmp.numpy.extract_atom("type", nelem=n))
+    lmp.close()
+    o = np.argsort(tag)
+    return x[o], typ[o]
+
+
+@pytest.mark.lammps
+@pytest.mark.mpi
+def test_two_ranks_match_one_rank_with_type_changes(tmp_path):
+    from epd.run import run_deck
+
+    serial = run_deck(_mini(), tmp_path / "serial", progress=False, comm=None)
+    proc = _mpirun([str(Path(__file__)), "mini", str(tmp_path / "mpi")])
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    data = np.load(tmp_path / "mpi" / "final.npz")
+    assert int(data["nranks"]) == 2
+    assert int(data["callback_calls_min"]) > 0, "both ranks ran the handlers"
+    np.testing.assert_array_equal(data["id"], serial.final["id"])
+    np.testing.assert_array_equal(data["type"], serial.final["type"])
+    rel = np.abs(data["x"] - serial.final["x"]).max() / np.abs(serial.final["x"]).max()
+    print(f"mini 2 ranks vs 1: {rel:.2e}")
+    assert rel < 1e-10, f"2 ranks vs 1 rank: {rel:.2e} relative"
+    assert (serial.final["type"] == 2).any() and (serial.final["type"] == 1).any()
+
+
+@pytest.mark.lammps
+@pytest.mark.mpi
+def test_epd_run_np2_paper_stable_without_noise_matches_serial(tmp_path):
+    """``epd run --np 2`` on paper_stable without the brownian effect, 1000 steps, vs one rank (1e-6)."""
+    import yaml
+
+    from epd.run import run_scene
+    from epd.scene import load_scene, scene_from_dict
+
+    d = load_scene("paper_stable").to_dict()
+    d["effects"] = [e for e in d["effects"] if (e if isinstance(e, str) else next(iter(e))) != "brownian"]
+    scene_file = tmp_path / "paper_stable_quiet.yaml"
+    scene_file.write_text(yaml.safe_dump(d, sort_keys=False))
+    scene = scene_from_dict(d)
+    run_scene(scene, tmp_path / "serial", steps=1000, progress=False, comm=None)
+    proc = subprocess.run([sys.executable, "-m", "epd.cli", "run", str(scene_file), "-o", str(tmp_path / "mpi"),
+                           "--steps", "1000", "--no-progress", "--np", "2"],
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.count("epd run:") == 1, "only rank 0 prints"
+    import json
+
+    meta = json.loads((tmp_path / "mpi" / "run.json").read_text())
+    assert meta["mpi_ranks"] == 2 and meta["steps"] == 1000
+    xs, ts = _restart_positions(tmp_path / "serial" / "restart" / "restart.1000.bin")
+    xm, tm = _restart_positions(tmp_path / "mpi" / "restart" / "restart.1000.bin")
+    rel = np.abs(xs - xm).max() / np.abs(xs).max()
+    print(f"paper_stable 2 ranks vs 1: {rel:.2e}")
+    assert rel < 1e-6, f"2 ranks vs 1 rank: {rel:.2e} relative"
+    np.testing.assert_array_equal(ts, tm)
+
+
+def _main(argv):
+    from epd.run import run_deck, world_comm
+
+    kind, out = argv[0], Path(argv[1])
+    comm = world_comm()
+    assert comm is not None and comm.Get_size() == 2
+    assert kind == "mini"
+    res = run_deck(_mini(), out, progress=False, comm=comm)
+    calls = comm.allreduce(res.callback["calls"], op=__import__("mpi4py.MPI", fromlist=["MIN"]).MIN)
+    if comm.Get_rank() == 0:
+        np.savez(out / "final.npz", nranks=comm.Get_size(), callback_calls_min=calls, **res.final)
+
+
+if __name__ == "__main__":
+    _main(sys.argv[1:])
