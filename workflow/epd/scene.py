@@ -217,7 +217,7 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "vdw_cutoff_nm": F("float", 100.0, "surface separation at which the tables end (at least)", "nm", 1, 1e5),
         "edl_cutoff_debye": F("float", 10.0, "tables reach at least this many Debye lengths beyond contact", "",
                               1, 100),
-        "max_cutoff_nm": F("float", 2000.0, "cap on the table range beyond contact", "nm", 1, 1e5),
+        "max_cutoff_nm": F("float", 1000.0, "cap on the table range beyond contact", "nm", 1, 1e5),
         "contact_softening": F("float", 1.0, "Young's modulus used = young_GPa x this (explicit, reported in the "
                                "deck header)", "", 1e-12, 1.0),
         "state_bins": F("int", 8, "K: pH bins of the per-particle state (electrolysis); atom types = K x size "

@@ -1,0 +1,177 @@
+"""Deck generation: styles per effect, layout, time-step checks, placement, hard cases."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from epd.deck import build_deck
+from epd.errors import InputError
+from epd.scene import scene_from_dict
+
+BASE = {"name": "t", "particles": {"count": 20}, "domain": {"size_um": [20.0, 30.0]},
+        "process": {"duration_s": 0.001}, "numerics": {"contact_softening": 1e-5, "state_bins": 2}}
+
+
+def deck_of(effects, integrator="brownian", **over):
+    raw = {**BASE, "effects": effects, "integrator": integrator}
+    for k, v in over.items():
+        raw[k] = {**raw.get(k, {}), **v} if isinstance(v, dict) else v
+    return build_deck(scene_from_dict(raw))
+
+
+def styles(text):
+    pair, fixes = set(), set()
+    for line in text.splitlines():
+        t = line.split("#")[0].split()
+        if not t:
+            continue
+        if t[0] == "pair_style":
+            pair |= {w for w in t[1:] if w in ("table", "granular", "zero", "lj/cut")}
+        if t[0] == "fix":
+            fixes.add(t[3])
+    return pair, fixes
+
+
+def base_fixes(integrator, extra=()):
+    return {"brownian" if integrator == "brownian" else "nve/sphere", "wall/reflect", "enforce2d", *extra}
+
+
+CASES = [
+    (["van_der_waals"], "brownian", {"table"}, set()),
+    (["double_layer"], "brownian", {"table"}, set()),
+    (["contact"], "brownian", {"granular"}, set()),
+    (["drag"], "brownian", set(), set()),
+    (["drag", "brownian"], "brownian", set(), set()),
+    (["drag", "drift"], "brownian", set(), {"efield"}),
+    (["double_layer", "electrolysis"], "brownian", {"table"}, {"property/atom", "external"}),
+    (["gravity"], "brownian", set(), {"addforce"}),
+    (["electrode"], "brownian", set(), set()),
+    (["contact", "electrode"], "brownian", {"granular"}, {"wall/gran"}),
+    (["drag"], "dem", set(), {"viscous"}),
+    (["drag", "brownian"], "dem", set(), {"langevin"}),
+    (["van_der_waals", "double_layer", "contact", "drag", "brownian", "drift", "electrolysis", "gravity",
+      "electrode"], "brownian", {"table", "granular"},
+     {"efield", "property/atom", "external", "addforce", "wall/gran"}),
+]
+
+
+@pytest.mark.parametrize(("effects", "integ", "pair", "fix"), CASES, ids=["+".join(c[0]) + "-" + c[1] for c in CASES])
+def test_deck_has_exactly_the_styles_of_its_effects(effects, integ, pair, fix):
+    deck = deck_of(effects, integ)
+    p, f = styles(deck.text())
+    assert p == pair
+    assert f == base_fixes(integ, fix)
+    assert ("fix epd_callback" in deck.text()) == ("electrolysis" in effects)
+    assert (deck.callback is not None) == ("electrolysis" in effects)
+    if integ == "brownian":
+        rng = re.findall(r"brownian \S+ \S+ rng (\w+)", deck.text())
+        assert rng and set(rng) == {"gaussian" if "brownian" in effects else "none"}
+    if "electrode" in effects:
+        assert "wall/reflect ylo EDGE" in deck.text() and "yhi EDGE ylo" not in deck.text()
+
+
+def test_layout_header_variables_sections():
+    deck = deck_of(["van_der_waals", "double_layer", "contact", "drag", "brownian", "drift", "electrolysis",
+                    "electrode"])
+    t = deck.text()
+    assert t.startswith("# LAMMPS deck for scene 't'")
+    assert "CONTACT SOFTENING" in t and "sha256" in t
+    order = [t.index(f"# {s}") for s in ("variables", "settings", "particles", "force model", "fixes", "output",
+                                         "run")]
+    assert order == sorted(order)
+    # every number of the command lines is a variable (integers and 0.0 of fixed syntax aside)
+    body = t[t.index("# settings"):]
+    for line in body.splitlines():
+        code = line.split("#")[0]
+        if code.strip() and not code.startswith("variable"):
+            floats = re.findall(r"(?<![\w.$])-?\d+\.\d*[eE]?-?\d*(?![\w.])", code)
+            assert set(floats) <= {"0.0"}, line
+    assert "pair_coeff type_i type_j" in t  # argument order commented
+    assert deck.setup.count("run ") == 0 and t.rstrip().endswith("run ${n_steps}")
+    assert "dump epd_dump all custom" in t and "d_pH d_zeta_V d_kappa_per_m" in t
+    r = deck.resume_setup("restart/restart.1000.bin")
+    assert "read_restart restart/restart.1000.bin" in r and "read_data" not in r and "append yes" in r
+    assert "\nset group" not in r and "\nunits micro" not in r and "\ngroup size_1" not in r
+    assert "fix epd_state all property/atom" in r and "pair_coeff" in r
+
+
+def test_dt_ten_times_over_limit_is_refused_with_limit_and_suggestion():
+    d = deck_of(["van_der_waals", "double_layer", "contact", "drag", "brownian"])
+    lim = d.dt_limit_s
+    assert math.isfinite(lim) and d.dt_s <= lim
+    with pytest.raises(InputError) as exc:
+        deck_of(["van_der_waals", "double_layer", "contact", "drag", "brownian"], numerics={"dt_s": 10 * lim})
+    msg = str(exc.value)
+    assert msg.startswith("numerics.dt_s:") and f"{lim:.3g}" in msg and "try dt_s:" in msg
+
+
+def test_dem_limits():
+    d = deck_of(["contact", "drag"], "dem")
+    assert "inertial drag 2m/gamma" in d.dt_limits and "inertial contact sqrt(m/k_Hertz)" in d.dt_limits
+
+
+def test_overlapping_explicit_positions_are_refused():
+    with pytest.raises(InputError, match=r"particles.positions_um\[1\].*overlap"):
+        deck_of(["drag"], particles={"count": 2, "positions_um": [[5.0, 5.0], [5.5, 5.0]]})
+
+
+def test_random_placement_has_no_overlaps_and_is_reproducible():
+    d1 = deck_of(["drag"], particles={"count": 200}, domain={"suspension": {"fraction": 0.3}})
+    d2 = deck_of(["drag"], particles={"count": 200}, domain={"suspension": {"fraction": 0.3}})
+    assert d1.files["particles.data"] == d2.files["particles.data"]
+    pos = d1._model.positions_um
+    dx = pos[:, None, :] - pos[None, :, :]
+    dx[..., 0] -= 20.0 * np.round(dx[..., 0] / 20.0)
+    dist = np.sqrt((dx**2).sum(-1)) + np.eye(len(pos)) * 10
+    assert dist.min() >= 0.84
+
+
+def test_too_dense_placement_is_refused():
+    with pytest.raises(InputError, match="domain.suspension.fraction"):
+        deck_of(["drag"], particles={"count": 200}, domain={"suspension": {"fraction": 0.5}},
+                numerics={"min_gap_nm": 100.0})
+
+
+def _finite_tables(deck):
+    for name, text in deck.files.items():
+        if name.endswith(".table"):
+            low = text.lower()
+            assert "nan" not in low and "inf" not in low
+
+
+def test_kappa_a_1000_builds_finite_tables():
+    d = deck_of(["van_der_waals", "double_layer", "contact", "drag"], suspension={"mg_mM": 175.0})
+    ka = d._model.bulk_kappa * d._model.classes[0].radius_m
+    assert 900 < ka < 1100
+    _finite_tables(d)
+    assert d.table_report["max_rel_force_error"] <= 1e-3
+
+
+def test_no_electrolyte_at_all_builds_finite_tables():
+    d = deck_of(["van_der_waals", "double_layer", "contact", "drag", "electrolysis"],
+                suspension={"ph0": 7.0, "mg_mM": 0.0, "closure": "equilibrium"}, process={"current_density_mA_cm2": 0.0})
+    _finite_tables(d)
+    assert len(d._model.bins) == 1  # j = 0: the pH cannot change
+
+
+def test_drift_without_current_needs_a_field():
+    with pytest.raises(InputError, match="process.current_density_mA_cm2"):
+        deck_of(["drag", "drift"], process={"current_density_mA_cm2": 0.0})
+    d = deck_of([{"drift": {"field_V_m": 500.0}}, "drag"], process={"current_density_mA_cm2": 0.0})
+    assert d._model.field_ref_V_m == 500.0
+
+
+def test_electrolysis_handler_sets_state_from_ph_model():
+    d = deck_of(["double_layer", "drag", "drift", "electrolysis"], suspension={"closure": "equilibrium"},
+                process={"duration_s": 1.0, "current_density_mA_cm2": 0.4}, numerics={"state_bins": 8})
+    h = d.callback.handlers[0]
+    y = np.array([0.5e-6, 5e-6, 25e-6])
+    typ, q, ph, zeta, kappa = h.state(y, 1.0, np.full(3, 420e-9))
+    m = d._model
+    assert ph[0] > ph[2] and typ[0] >= typ[2] >= 1 and typ.max() <= m.n_types
+    for t, p in zip(typ, ph, strict=True):
+        b = m.bins[(t - 1) // len(m.classes)]
+        assert b.ph_lo - 1e-9 <= p <= b.ph_hi + 1e-9
+    assert np.all(np.sign(q) == np.sign(zeta))
