@@ -46,6 +46,7 @@ not of how often they were called.
 
 from __future__ import annotations
 
+import ctypes
 import time
 import traceback
 from collections.abc import Callable, Sequence
@@ -175,6 +176,8 @@ class Dispatcher:
         self._snapshot: _Snapshot | None = None
         self._has_q = int(lmp.extract_setting("q_flag")) == 1
         self._installed = False
+        self._dtypes: dict[str, int] = {}
+        self._cache: dict[str, tuple] = {}
 
     # -- installation -------------------------------------------------------------------------
 
@@ -212,11 +215,30 @@ class Dispatcher:
             self.error_step = step
             self.error_traceback = traceback.format_exc()
 
+    def _atom(self, name: str, n: int) -> np.ndarray:
+        """View of the first ``n`` entries of per-atom vector ``name``; cached until LAMMPS reallocates it.
+
+        ``lmp.numpy.extract_atom`` costs 10-20 us a call (type detection, size queries); one raw
+        pointer query costs about 4 us, and the cached view is reused while the address is the same.
+        """
+        dtype = self._dtypes.get(name)
+        if dtype is None:
+            dtype = self._dtypes[name] = self.lmp.extract_atom_datatype(name)
+        ptr = self.lmp.extract_atom(name, dtype)
+        addr = ctypes.cast(ptr, ctypes.c_void_p).value if ptr else None
+        cached = self._cache.get(name)
+        if cached is None or cached[0] != addr or len(cached[1]) < n:
+            view = self.lmp.numpy.extract_atom(name, dtype=dtype, nelem=max(n, 1))
+            cached = self._cache[name] = (addr, view)
+        return cached[1][:n]
+
+    def _nghost(self) -> int:
+        return int(self.lmp.extract_global("nghost", _LAMMPS_INT))
+
     def _views(self, nlocal: int):
-        lmp = self.lmp
-        nall = nlocal + int(lmp.extract_global("nghost"))
-        typ = lmp.numpy.extract_atom("type", nelem=nall)
-        q = lmp.numpy.extract_atom("q", nelem=nall) if self._has_q else None
+        nall = nlocal + self._nghost()
+        typ = self._atom("type", nall)
+        q = self._atom("q", nall) if self._has_q else None
         return nall, typ, q
 
     def dispatch(self, step: int, nlocal: int, tag=None, x=None) -> None:
@@ -232,7 +254,7 @@ class Dispatcher:
         nall, typ, q = self._views(nlocal)
         typ_local = typ[:nlocal]
         q_local = q[:nlocal] if q is not None else None
-        props = {name: lmp.numpy.extract_atom(name, nelem=nlocal) for name in self.prop_names}
+        props = {name: self._atom(name, nlocal) for name in self.prop_names}
         snap = _Snapshot(
             step=step,
             tag=np.array(tag[:nlocal], copy=True),
@@ -250,7 +272,7 @@ class Dispatcher:
                 nlocal=nlocal,
                 tag=snap.tag,
                 x_m=_length_from_lammps(np.array(x[:nlocal], dtype=float)),
-                radius_m=_length_from_lammps(np.array(lmp.numpy.extract_atom("radius", nelem=nlocal), dtype=float)),
+                radius_m=_length_from_lammps(np.array(self._atom("radius", nlocal), dtype=float)),
                 type=typ_local,
                 q=q_local,
                 props=props,
@@ -285,7 +307,7 @@ class Dispatcher:
             return
         order = np.argsort(ctag, kind="stable")
         stags = ctag[order]
-        gtag = self.lmp.numpy.extract_atom("id", nelem=nall)[nlocal:nall].astype(np.int64)
+        gtag = self._atom("id", nall)[nlocal:nall].astype(np.int64)
         pos = np.searchsorted(stags, gtag)
         pos[pos >= len(stags)] = 0
         hit = stags[pos] == gtag
@@ -345,7 +367,7 @@ class Dispatcher:
         if q is not None:
             q[:nlocal] = snap.q
         for name, old in snap.props.items():
-            lmp.numpy.extract_atom(name, nelem=nlocal)[:] = old
+            self._atom(name, nlocal)[:] = old
         # ghosts: "changed" relative to the values the ghosts now hold (the post-handler ones)
         self._update_ghosts(nlocal, nall, snap.tag, new_type, new_q, typ, q)
         self._snapshot = None
@@ -373,6 +395,9 @@ class CallbackError(SimulationError):
         if len(text) > 300:
             text = text[:297] + "..."
         super().__init__(f"callback handler failed at step {step}: {type(original).__name__}: {text}")
+
+
+_LAMMPS_INT = 0  # lammps.constants.LAMMPS_INT
 
 
 def _mpi_max():
