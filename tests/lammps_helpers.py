@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import copy
-import os
 
 import yaml
 
@@ -27,16 +26,13 @@ def deck_from(name: str, **changes):
     return build_deck(scene_from_dict(d, base_dir=SCENES_DIR))
 
 
-def setup_lammps(deck, folder):
-    """Write the deck into folder, run its setup in a new LAMMPS (cwd = folder); a no-op callback if any."""
+def setup_lammps(deck, folder, monkeypatch):
+    """Write the deck into folder, run its setup in a new LAMMPS with cwd = folder for the rest of the test
+    (LAMMPS opens the dump file at the first run); a no-op callback if the deck has one."""
     deck.write(folder)
-    old = os.getcwd()
-    os.chdir(folder)
-    try:
-        lmp = new_lammps()
-        lmp.commands_string(deck.setup)
-    finally:
-        os.chdir(old)
+    monkeypatch.chdir(folder)
+    lmp = new_lammps()
+    lmp.commands_string(deck.setup)
     if deck.callback is not None:
         def noop(_lmp, _step, _nlocal, _tag, _x, f):
             f[:] = 0.0

@@ -26,10 +26,10 @@ run 0""")
     lmp.close()
 
 
-def test_one_particle_drifts_at_henry_mobility(tmp_path):
+def test_one_particle_drifts_at_henry_mobility(tmp_path, monkeypatch):
     deck = deck_from("drift")
     m = deck._model
-    lmp = setup_lammps(deck, tmp_path)
+    lmp = setup_lammps(deck, tmp_path, monkeypatch)
     y0 = float(lmp.numpy.extract_atom("x")[0, 1])
     steps = 1000
     lmp.command(f"run {steps}")

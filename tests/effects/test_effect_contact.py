@@ -11,12 +11,12 @@ pytestmark = pytest.mark.lammps
 
 
 @pytest.mark.parametrize("wall", [False, True])
-def test_hertz_force_vs_overlap(tmp_path, wall):
+def test_hertz_force_vs_overlap(tmp_path, monkeypatch, wall):
     effects = ["contact", "drag"] + (["electrode"] if wall else [])
     deck = deck_from("two_particles", effects=effects, numerics={"contact_softening": 1e-4, "dt_s": "auto"})
     m = deck._model
     a = m.classes[0].radius_m
-    lmp = setup_lammps(deck, tmp_path)
+    lmp = setup_lammps(deck, tmp_path, monkeypatch)
     e_star = float(contact.effective_modulus(m.young_used_Pa, m.data["particles"]["poisson"]))
     r_star = a if wall else a / 2
     for delta in (1e-9, 5e-9, 20e-9):

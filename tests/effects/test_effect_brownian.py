@@ -8,11 +8,11 @@ from lammps_helpers import deck_from, setup_lammps
 pytestmark = pytest.mark.lammps
 
 
-def test_msd_is_4Dt_in_2d(tmp_path):
+def test_msd_is_4Dt_in_2d(tmp_path, monkeypatch):
     deck = deck_from("diffusion", particles={"count": 4000},
                      domain={"size_um": [200.0, 200.0], "suspension": {"y_min_um": 40.0, "fraction": 0.1}})
     m = deck._model
-    lmp = setup_lammps(deck, tmp_path)
+    lmp = setup_lammps(deck, tmp_path, monkeypatch)
     lmp.commands_string("compute msd all msd\nthermo_style custom step c_msd[4]")
     steps = 500
     lmp.command(f"run {steps}")

@@ -19,10 +19,10 @@ def _force_at(lmp, r_um, x0=10.0, y0=10.0):
     return float(U.force_from_lammps(f[i2, 0]))  # +x on atom 2 = repulsive
 
 
-def test_two_particle_force_matches_analytic_dlvo(tmp_path):
+def test_two_particle_force_matches_analytic_dlvo(tmp_path, monkeypatch):
     deck = deck_from("two_particles")
     m = deck._model
-    lmp = setup_lammps(deck, tmp_path)
+    lmp = setup_lammps(deck, tmp_path, monkeypatch)
     b = m.bins[0]
     a = m.classes[0].radius_m
     hmin = m.data["numerics"]["h_min_nm"] * 1e-9
@@ -40,7 +40,7 @@ def test_two_particle_force_matches_analytic_dlvo(tmp_path):
     lmp.close()
 
 
-def test_type_change_switches_kappa_and_zeta(tmp_path):
+def test_type_change_switches_kappa_and_zeta(tmp_path, monkeypatch):
     deck = deck_from("two_particles", effects=["van_der_waals", "double_layer", "drag", "electrolysis"],
                      suspension={"ph0": 4.0, "mg_mM": 0.0, "closure": "equilibrium"},
                      process={"current_density_mA_cm2": 0.4, "duration_s": 1.0},
@@ -49,7 +49,7 @@ def test_type_change_switches_kappa_and_zeta(tmp_path):
     assert len(m.bins) == 4 and deck.callback is not None
     zetas = [b.zeta_V for b in m.bins]
     assert max(zetas) - min(zetas) > 0.02  # the bins span the IEP region: the states really differ
-    lmp = setup_lammps(deck, tmp_path)
+    lmp = setup_lammps(deck, tmp_path, monkeypatch)
     a = m.classes[0].radius_m
     hh = 20e-9
     kw = dict(hamaker_J=m.data["particles"]["hamaker_J"], eps_r=m.data["suspension"]["eps_r"],
