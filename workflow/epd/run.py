@@ -629,10 +629,15 @@ def _base_json(driver: _Driver) -> dict:
         "thermo_every": int(deck.thermo_every),
         "callback_every": deck.callback.every if deck.callback is not None else None,
         "mpi_ranks": driver.nranks,
+        "dt_limit_s": _finite_or_none(getattr(deck, "dt_limit_s", None)),
         "segments": [],
         "last_restart": None,
         "error": None,
     }
+
+
+def _finite_or_none(v):
+    return float(v) if v is not None and math.isfinite(float(v)) else None
 
 
 def _read_json(path: Path) -> dict:
@@ -729,6 +734,11 @@ def _execute(deck, folder, *, steps, progress, comm, chunk_steps, ghost_sync, re
         driver.barrier()
         driver.last_restart = restart
         driver.start_lammps(restart)
+        limit = _finite_or_none(getattr(deck, "dt_limit_s", None))
+        if limit is not None and driver.dt_s > limit and driver.rank == 0:
+            print(f"epd run: warning: scene {driver.name!r}: dt = {driver.dt_s:.3g} s is above the stability "
+                  f"limit {limit:.3g} s of the stiffest interaction (forced through); watch for a failure",
+                  file=sys.stderr)
         if driver.rank == 0:
             old = _read_json(driver.folder / RUN_JSON) if resume else {}
             data = _base_json(driver)
