@@ -774,7 +774,8 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     body.append(_banner("fixes: integrator and domain") + "\n".join(fx))
     # output
     cols = "id type x y z radius q" + (" d_pH d_zeta_V d_kappa_per_m" if "electrolysis" in names else "")
-    out = [f"thermo {v('thermo_every', model.every['thermo'], 'steps')}",
+    out = [f"compute_modify thermo_temp extra/dof {dim}  # the default; read_restart would keep 3 in 2D",
+           f"thermo {v('thermo_every', model.every['thermo'], 'steps')}",
            "thermo_style custom step time atoms pe ke",
            "thermo_modify norm no lost error flush yes",
            f"dump {DUMP_ID} all custom {v('dump_every', model.every['dump'], 'steps')} {DUMP_FILE} {cols}",
