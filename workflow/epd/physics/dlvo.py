@@ -149,21 +149,6 @@ def dlvo_force(h, a1, a2, psi1_V, psi2_V, kappa_per_m, hamaker_J=ZRO2_HAMAKER,
 
 # --- sphere-plate (the cathode wall) ------------------------------------------------------
 
-def _vdw_plate_bracket(v):
-    """B(v) = v/2 + v/(2(1+v)) - ln(1+v), v = 2a/h; series sum_{m>=3} (-1)^{m-1}(m-2)/(2m) v^m."""
-    v = np.asarray(v, dtype=float)
-    small = v < 0.1
-    vs = np.where(small, v, 0.0)
-    series = np.zeros_like(vs)
-    power = vs**3
-    for m in range(3, 3 + _SERIES_TERMS):
-        series = series + ((-1.0) ** (m - 1) * (m - 2) / (2.0 * m)) * power
-        power = power * vs
-    vl = np.where(small, 1.0, v)
-    direct = 0.5 * vl + 0.5 * vl / (1.0 + vl) - np.log1p(vl)
-    return np.where(small, series, direct)
-
-
 def vdw_energy_sphere_plate(h, a, hamaker_J=ZRO2_HAMAKER, h_min=H_MIN_DEFAULT):
     """Van der Waals energy of a sphere and a half-space (J): the a2 -> infinity limit of Eq. 5.
 
@@ -171,7 +156,8 @@ def vdw_energy_sphere_plate(h, a, hamaker_J=ZRO2_HAMAKER, h_min=H_MIN_DEFAULT):
     """
     _check_h_min(h_min)
     e, _ = _held_below(h, h_min,
-                       lambda x: -(hamaker_J / 6.0) * _vdw_plate_bracket(2.0 * a / x),
+                       # the sphere-sphere bracket at u = a/h is exactly the a2 -> inf limit
+                       lambda x: -(hamaker_J / 6.0) * _vdw_bracket(a / x),
                        lambda x: _vdw_force_plate_raw(x, a, hamaker_J))
     return e
 
