@@ -84,10 +84,7 @@ def test_resume_refuses_a_folder_without_restarts(tmp_path):
 @pytest.mark.parametrize("scene", [
     "two_particles",
     "paper_stable",
-    # deck side: after read_restart, thermo_temp keeps extra/dof = 3 (set before the restart's
-    # dimension 2), so one particle in 2D has dof < 0; resume_setup needs `compute_modify
-    # thermo_temp extra/dof 2`
-    pytest.param("drift", marks=pytest.mark.xfail(reason="deck resume_setup: thermo_temp extra/dof in 2D")),
+    "drift",  # one particle in 2D: the deck sets thermo_temp extra/dof = dimension (read_restart kept 3)
 ])
 def test_cli_resume_of_a_shipped_scene(tmp_path, scene):
     """`epd run SCENE -o DIR --steps N` then `epd run --resume DIR --steps N`: continues step and clock."""
