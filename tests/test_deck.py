@@ -142,7 +142,12 @@ def _finite_tables(deck):
 
 
 def test_kappa_a_1000_builds_finite_tables():
-    d = deck_of(["van_der_waals", "double_layer", "contact", "drag"], suspension={"mg_mM": 175.0})
+    # no barrier: the vdW attraction at h_min (1.4e-8 N) presses contacts; 1e-5 softening sinks 9 % deep
+    with pytest.raises(InputError, match=r"numerics.contact_softening: 1e-05 .*>= 0.0005.*table_inner_overlap"):
+        deck_of(["van_der_waals", "double_layer", "contact", "drag"], suspension={"mg_mM": 175.0})
+    d = deck_of(["van_der_waals", "double_layer", "contact", "drag"], suspension={"mg_mM": 175.0},
+                numerics={"contact_softening": 5e-4})
+    assert 3 * d._model.contact_overlap_frac <= 0.02
     ka = d._model.bulk_kappa * d._model.classes[0].radius_m
     assert 900 < ka < 1100
     _finite_tables(d)
@@ -151,9 +156,12 @@ def test_kappa_a_1000_builds_finite_tables():
 
 def test_no_electrolyte_at_all_builds_finite_tables():
     d = deck_of(["van_der_waals", "double_layer", "contact", "drag", "electrolysis"],
-                suspension={"ph0": 7.0, "mg_mM": 0.0, "closure": "equilibrium"}, process={"current_density_mA_cm2": 0.0})
+                suspension={"ph0": 7.0, "mg_mM": 0.0, "closure": "equilibrium"}, process={"current_density_mA_cm2": 0.0},
+                numerics={"contact_softening": 6e-4})  # zeta -5 mV at pH 7: no barrier, contacts must hold vdW
     _finite_tables(d)
     assert len(d._model.bins) == 1  # j = 0: the pH cannot change
+    # 1/kappa = 960 nm: the 1 um cap truncates the EDL where it is still > 1e-3 kT: warned
+    assert any(w.startswith("EDL TRUNCATED") for w in d.warnings) and "# WARNING: EDL TRUNCATED" in d.text()
 
 
 def test_drift_without_current_needs_a_field():

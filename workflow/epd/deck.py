@@ -63,6 +63,8 @@ DUMP_FILE = "dump.lammpstrj"
 CALLBACK_FIX = "epd_callback"
 WELL_RESOLUTION = 0.1  # sqrt(2 D dt) <= this / kappa
 BARRIER_KT = 15.0
+PLACEMENT_TRIES = 20000  # random sequential placement gives up after this many misses for one particle
+OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under the largest load
 
 
 @dataclass(frozen=True)
@@ -116,6 +118,7 @@ class Deck:
     dt_limits: Mapping[str, float] = field(default_factory=dict)
     interaction: Mapping[str, float] = field(default_factory=dict)
     table_report: Mapping[str, object] = field(default_factory=dict)
+    warnings: tuple = ()  # one-line warnings (also in the deck header and run.json)
     _model: object = field(default=None, repr=False, compare=False)
 
     def text(self) -> str:
@@ -168,8 +171,14 @@ class Model:
     dt_s: float = 0.0
     dt_limits: dict = field(default_factory=dict)
     dt_notes: list = field(default_factory=list)
+    contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
+    warnings: list = field(default_factory=list)
     n_steps: int = 0
     every: dict = field(default_factory=dict)
+
+    @property
+    def has_tables(self) -> bool:
+        return bool({"van_der_waals", "double_layer"} & set(self.names))
 
     @property
     def n_types(self) -> int:
@@ -262,8 +271,8 @@ def build_model(scene: Scene) -> Model:
     young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
     model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
                   bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young)
+    _time_step(model)  # before the tables: the contact overlap it finds sets where the tables start
     _build_tables(model)
-    _time_step(model)
     _place(model)
     return model
 
@@ -394,6 +403,54 @@ def _build_tables(model: Model) -> None:
     model.table_report = {"n_tables": len(tables), "points": list(n_levels), "split": use_split,
                           "max_rel_force_error": worst, "force_floor_N": float(U.force_from_lammps(floor)),
                           "tolerance": num["table_tolerance"]}
+    model.table_report["bytes"] = sum(len(t.encode()) for t in _table_files(model).values())
+    _check_truncation(model)
+
+
+TRUNCATION_KT = 1e-3  # |V| at the table cutoff above this (in kT) is reported as a truncation
+
+
+def _check_truncation(model: Model) -> None:
+    """|EDL| and |vdW| energies at the table cutoff (kT); warn when the cap numerics.max_cutoff_nm cut the EDL
+    where it is still above TRUNCATION_KT (e.g. pure water: 1/kappa ~ 1 um), naming the cutoff it needs.
+
+    The cap is kept (it bounds the neighbour-list cost; raising it is the user's call): the warning goes to the
+    deck header, Deck.warnings and run.json.
+    """
+    d, names, num = model.data, model.names, model.data["numerics"]
+    kT = K_B * d["suspension"]["temperature_K"]
+    eps, H, hmin = d["suspension"]["eps_r"], d["particles"]["hamaker_J"], num["h_min_nm"] * 1e-9
+    kmin = min(b.kappa_per_m for b in model.bins)
+    zmax = max(abs(b.zeta_V) for b in model.bins)
+    worst_edl = worst_vdw = 0.0
+    need = 0.0
+    capped = False
+    for ci in range(1, len(model.classes) + 1):
+        for cj in range(ci, len(model.classes) + 1):
+            a1, a2 = model.classes[ci - 1].radius_m, model.classes[cj - 1].radius_m
+            r_in, r_cut, _, _ = table_range_um(model, ci, cj)
+            h_cut = r_cut * 1e-6 - a1 - a2
+            want = max(num["vdw_cutoff_nm"] * 1e-9 if "van_der_waals" in names else 0.0,
+                       num["edl_cutoff_debye"] / kmin if "double_layer" in names else 0.0)
+            capped = capped or want > num["max_cutoff_nm"] * 1e-9 * (1 + 1e-9)
+            if "double_layer" in names:
+                e = abs(float(dlvo.edl_energy(h_cut, a1, a2, zmax, zmax, kmin, eps))) / kT
+                worst_edl = max(worst_edl, e)
+                if e > TRUNCATION_KT:
+                    h = h_cut * np.geomspace(1.0, 1e3, 3000)
+                    v = np.abs(dlvo.edl_energy(h, a1, a2, zmax, zmax, kmin, eps)) / kT
+                    ok = np.nonzero(v <= TRUNCATION_KT)[0]
+                    need = max(need, float(h[ok[0]]) if len(ok) else float(h[-1]))
+            if "van_der_waals" in names:
+                worst_vdw = max(worst_vdw, abs(float(dlvo.vdw_energy(h_cut, a1, a2, H, hmin))) / kT)
+    model.table_report["truncated_kT"] = {"edl": worst_edl, "vdw": worst_vdw}
+    model.table_report["cutoff_note"] = (f"energies at the table cutoff (largest |zeta|, smallest kappa): |EDL| "
+                                         f"{worst_edl:.3g} kT, |vdW| {worst_vdw:.3g} kT")
+    if capped and worst_edl > TRUNCATION_KT:
+        model.warnings.append(
+            f"EDL TRUNCATED: numerics.max_cutoff_nm = {num['max_cutoff_nm']:g} nm caps the tables where the double "
+            f"layer is still {worst_edl:.3g} kT (1/kappa = {1e9 / kmin:.4g} nm; > {TRUNCATION_KT:g} kT); "
+            f"max_cutoff_nm >= {need * 1e9:.4g} nm removes the truncation")
 
 
 def _table_files(model) -> dict[str, str]:
@@ -456,7 +513,7 @@ def _time_step(model: Model) -> None:
         drho = abs(d["particles"]["density_kg_m3"] - d["suspension"]["fluid_density_kg_m3"])
         push += max(drho * 4 / 3 * math.pi * c.radius_m**3 * g for c in model.classes)
     k_dlvo, f_att, f_rep = (0.0, 0.0, 0.0)
-    if model.tables:
+    if model.has_tables:
         k_dlvo, f_att, f_rep = _max_restoring_stiffness(model)
         if k_dlvo > 0:
             if model.integrator == "brownian":
@@ -465,7 +522,7 @@ def _time_step(model: Model) -> None:
                 limits["inertial DLVO sqrt(m/k)"] = float(np.sqrt(mmin / k_dlvo))
     if "contact" in names:
         reachable = True
-        if model.tables and f_rep > push:
+        if model.has_tables and f_rep > push:
             reachable = False  # reachable if any state bin has no barrier above BARRIER_KT
             for bb in model.bins:
                 land = dlvo.dlvo_landscape(amin, amin, bb.zeta_V, bb.zeta_V, bb.kappa_per_m,
@@ -479,15 +536,30 @@ def _time_step(model: Model) -> None:
         for R in ([amin / 2.0] + ([amin] if "electrode" in names else [])):
             delta = float(contact.hertz_overlap_for_force(load, e_star_w, R))
             k_c = max(k_c, float(contact.hertz_stiffness(delta, e_star_w, R)))
+            if R == amin / 2.0:
+                model.contact_overlap_frac = delta / (2.0 * amin)
         notes.append(f"Hertz stiffness {k_c:.3e} N/m at the load {load:.3e} N (push {push:.3e} N"
-                     f"{', + DLVO attraction' if reachable else ', primary minimum behind a barrier'})")
+                     f"{', + DLVO attraction' if reachable else ', primary minimum behind a barrier'}); overlap "
+                     f"{100 * model.contact_overlap_frac:.3g} % of the contact distance")
+        inner = num["table_inner_overlap"]
+        if model.has_tables and OVERLAP_MARGIN * model.contact_overlap_frac > inner:
+            # a contact softened below the DLVO attraction sinks deeper than the tables reach: LAMMPS would stop
+            # mid-run ("Pair distance < table inner cutoff") the first time two particles coagulate
+            need = num["contact_softening"] * (OVERLAP_MARGIN * model.contact_overlap_frac / inner) ** 1.5
+            raise InputError("numerics.contact_softening", num["contact_softening"],
+                             f">= {need:.2g}: the Hertz overlap under the largest load ({load:.3g} N"
+                             f"{', DLVO attraction in the primary minimum' if reachable else ''}) is "
+                             f"{100 * model.contact_overlap_frac:.3g} % of the contact distance, deeper than "
+                             f"numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = {100 * inner / OVERLAP_MARGIN:.3g} %"
+                             f"; stiffen the contact or raise table_inner_overlap to "
+                             f">= {OVERLAP_MARGIN * model.contact_overlap_frac:.2g} (more table points)")
         if model.integrator == "brownian":
             limits["overdamped contact gamma/k_Hertz"] = float(contact.overdamped_dt_limit(gmin, k_c))
         else:
             limits["inertial contact sqrt(m/k_Hertz)"] = float(np.sqrt(mmin / k_c))
     if model.integrator == "dem" and ("drag" in names):
         limits["inertial drag 2m/gamma"] = 2.0 * mmin / max(c.gamma for c in model.classes)
-    if "brownian" in names and model.tables:
+    if "brownian" in names and model.has_tables:
         kmax = max(b.kappa_per_m for b in model.bins)
         dmax = max(c.D for c in model.classes)
         limits["DLVO well resolution sqrt(2 D dt) <= 0.1/kappa"] = (WELL_RESOLUTION / kmax) ** 2 / (2.0 * dmax)
@@ -502,8 +574,11 @@ def _time_step(model: Model) -> None:
     elif dt > limit:
         which = min(limits, key=limits.get)
         suggest = float(f"{num['dt_safety'] * limit:.2g}")
-        raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "
-                         "(or soften contacts with numerics.contact_softening)")
+        if not num["allow_unstable_dt"]:
+            raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "
+                             "(or soften contacts with numerics.contact_softening)")
+        model.warnings.append(f"UNSTABLE TIME STEP (numerics.allow_unstable_dt): dt = {dt:.3g} s is {dt / limit:.3g} x "
+                              f"the limit {limit:.3g} s ({which}); expect the run to stop; stable: dt_s {suggest:g}")
     model.dt_s, model.dt_limits, model.dt_notes = float(dt), limits, notes
     duration = d["process"]["duration_s"]
     model.n_steps = max(1, int(math.ceil(duration / dt - 1e-9)))
@@ -566,9 +641,11 @@ def _place(model: Model) -> None:
     attempts = 0
     for i in range(n):
         a = radii_um[cls[i]]
+        tries = 0
         while True:
             attempts += 1
-            if attempts > attempts_max:
+            tries += 1
+            if attempts > attempts_max or tries > PLACEMENT_TRIES:
                 raise InputError("domain.suspension.fraction", d["domain"]["suspension"]["fraction"],
                                  f"a fraction random sequential placement reaches: placed {i} of {n} particles "
                                  f"(min gap {gap * 1e3:g} nm); lower the fraction or numerics.min_gap_nm")
@@ -810,6 +887,9 @@ def _header(model: Model, resume) -> str:
         lines.append(f"DLVO tables: {r['n_tables']} type pairs x N = {r['points']}, worst relative force error "
                      f"{r['max_rel_force_error']:.2e}; state bins K = {len(model.bins)}, size classes "
                      f"{len(model.classes)}, atom types {model.n_types}")
+    if model.table_report.get("cutoff_note"):
+        lines.append(model.table_report["cutoff_note"])
+    lines += [f"WARNING: {w}" for w in model.warnings]
     lines.append("units micro: um, picogram, us, K, picocoulomb; see epd/lammps_units.py")
     return "\n".join("# " + ln if ln else "#" for ln in lines) + "\n"
 
@@ -836,7 +916,7 @@ def build_deck(scene: Scene) -> Deck:
                 thermo_every=model.every["thermo"], callback=cb, seed=d["numerics"]["seed"],
                 dt_limit_s=min(model.dt_limits.values()) if model.dt_limits else math.inf,
                 dt_limits=dict(model.dt_limits), interaction=inter, table_report=dict(model.table_report),
-                _model=model)
+                warnings=tuple(model.warnings), _model=model)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -630,6 +630,8 @@ def _base_json(driver: _Driver) -> dict:
         "callback_every": deck.callback.every if deck.callback is not None else None,
         "mpi_ranks": driver.nranks,
         "dt_limit_s": _finite_or_none(getattr(deck, "dt_limit_s", None)),
+        "warnings": list(getattr(deck, "warnings", ()) or ()),
+        "table_report": dict(getattr(deck, "table_report", {}) or {}),
         "segments": [],
         "last_restart": None,
         "error": None,
@@ -735,11 +737,14 @@ def _execute(deck, folder, *, steps, progress, comm, chunk_steps, ghost_sync, re
         driver.last_restart = restart
         driver.start_lammps(restart)
         limit = _finite_or_none(getattr(deck, "dt_limit_s", None))
-        if limit is not None and driver.dt_s > limit and driver.rank == 0:
+        deck_warns = " ".join(getattr(deck, "warnings", ()) or ())
+        if limit is not None and driver.dt_s > limit and driver.rank == 0 and "UNSTABLE TIME STEP" not in deck_warns:
             print(f"epd run: warning: scene {driver.name!r}: dt = {driver.dt_s:.3g} s is above the stability "
                   f"limit {limit:.3g} s of the stiffest interaction (forced through); watch for a failure",
                   file=sys.stderr)
         if driver.rank == 0:
+            for w in getattr(deck, "warnings", ()) or ():
+                print(f"epd run: warning: scene {driver.name!r}: {w}", file=sys.stderr)
             old = _read_json(driver.folder / RUN_JSON) if resume else {}
             data = _base_json(driver)
             if old:

@@ -206,12 +206,15 @@ SCHEMA: dict[str, dict[str, Field]] = {
     "numerics": {
         "dt_s": F("float_or_auto", "auto", "time step; 'auto' picks dt_safety x the smallest limit", "s",
                   1e-15, 1e-2),
+        "allow_unstable_dt": F("bool", False, "accept a dt_s above the stability limit (for tests of failures: the "
+                               "deck header and run.json warn, the run stops with a clear error if it blows up)"),
         "dt_safety": F("float", 0.5, "fraction of the smallest stability limit that 'auto' uses", "", 0.01, 1.0),
         "table_tolerance": F("float", 1e-3, "relative force tolerance of the DLVO tables (where |F| > floor)",
                              "", 1e-7, 0.1),
         "table_max_points": F("int", 20000, "largest number of points per table", "", 100, 200000),
-        "table_inner_overlap": F("float", 0.02, "tables start at r = (a_i + a_j)(1 - this): the deepest overlap "
-                                 "allowed before LAMMPS stops", "", 0.001, 0.5),
+        "table_inner_overlap": F("float", 0.02, "tables start at r = (a_i + a_j)(1 - this): the deepest overlap allowed "
+                                 "before LAMMPS stops; must be >= 3 x the Hertz overlap under the largest load",
+                                 "", 0.001, 0.5),
         "h_min_nm": F("float", C.H_MIN_DEFAULT * 1e9, "minimum surface separation: vdW (and EDL) force held below "
                       "it", "nm", 0.01, 100),
         "vdw_cutoff_nm": F("float", 100.0, "surface separation at which the tables end (at least)", "nm", 1, 1e5),
