@@ -57,6 +57,9 @@ from .tables import PairSpec, tabulate_pairs, table_file_text
 
 TABLE_FILE = "dlvo.table"
 TABLE_FILE_FAR = "dlvo_far.table"
+WALL_TABLE_FILE = "electrode.table"
+WALL_TABLE_FILE_FAR = "electrode_far.table"
+MAX_GROUPS = 32  # LAMMPS' limit on groups (all, size classes, electrode groups)
 DATA_FILE = "particles.data"
 DUMP_ID = "epd_dump"
 DUMP_FILE = "dump.lammpstrj"
@@ -119,6 +122,7 @@ class Deck:
     interaction: Mapping[str, float] = field(default_factory=dict)
     table_report: Mapping[str, object] = field(default_factory=dict)
     warnings: tuple = ()  # one-line warnings (also in the deck header and run.json)
+    wall_report: Mapping[str, object] = field(default_factory=dict)  # electrode sphere-plate tables
     _model: object = field(default=None, repr=False, compare=False)
 
     def text(self) -> str:
@@ -172,9 +176,17 @@ class Model:
     dt_limits: dict = field(default_factory=dict)
     dt_notes: list = field(default_factory=list)
     contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
+    wall_overlap_frac: float = 0.0  # Hertz overlap under the largest wall load / radius
+    wall_tables: list = field(default_factory=list)  # per type: {"type", "class", "segments": [(kw, r, e, f)], ...}
+    wall_n: list = field(default_factory=list)
+    wall_report: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
     n_steps: int = 0
     every: dict = field(default_factory=dict)
+
+    @property
+    def wall_dlvo(self) -> bool:
+        return "electrode" in self.names and bool(self.scene.effect_parameters("electrode")["dlvo"])
 
     @property
     def has_tables(self) -> bool:
@@ -271,8 +283,12 @@ def build_model(scene: Scene) -> Model:
     young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
     model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
                   bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young)
-    _time_step(model)  # before the tables: the contact overlap it finds sets where the tables start
+    if model.wall_dlvo:
+        _check_wall_dlvo(model)
+    _time_step(model)
     _build_tables(model)
+    if model.wall_dlvo:
+        _build_wall_tables(model)
     _place(model)
     return model
 
@@ -466,6 +482,235 @@ def _table_files(model) -> dict[str, str]:
 
 
 # ---------------------------------------------------------------------------------------------
+# electrode: sphere-plate DLVO as fix wall/table
+#
+# Why this design: the wall force depends on the particle's state (zeta, kappa) and radius, which change per
+# particle as the callback reassigns types. LAMMPS' wall fixes act on a group with one table, so the deck writes
+# one table per atom type (state bin x size class, exactly the states the pair tables use) and one group per
+# type. With electrolysis the groups are dynamic, ``group wall_tN dynamic all property i_wall_N``: the callback
+# sets the integer flags i_wall_N = (type == N) together with the type, and LAMMPS refreshes the membership at
+# the start of every step from the flags (a loop over local atoms: no formula is parsed per step, unlike
+# ``dynamic ... var`` or ``fix addforce`` with an atom-style variable, which cost ~35 us/step for 60 atoms, 4x the
+# whole step). The new state acts on the wall from the next step, as on the pairs; the flags are fix
+# property/atom values, so the driver's rewind at chunk boundaries and restarts restore them with the types.
+# Tables are uniform in r (fix wall/table splines the file onto N points evenly spaced between its first and
+# last distance; written with that N and spacing the spline returns the file values at the knots, and LAMMPS
+# interpolates linearly between them), split into near and far tables (two fixes per type, summed) like the
+# pairs, with the kinks (contact + h_min, the split) on knots; N grows until the worst relative force error
+# between knots meets numerics.table_tolerance (|F| floored like the pairs).
+
+
+def _wall_params(model) -> tuple[float, float]:
+    """(zeta of the cathode in V, Hamaker constant in J)."""
+    p = model.scene.effect_parameters("electrode")
+    H = model.data["particles"]["hamaker_J"] if p["hamaker_J"] == "auto" else float(p["hamaker_J"])
+    return p["zeta_mV"] * 1e-3, H
+
+
+def _check_wall_dlvo(model) -> None:
+    names = model.names
+    if "contact" not in names:
+        raise InputError("effects.electrode.dlvo", True, "false, or add effect contact: the Hertz wall contact "
+                         "holds particles against the sphere-plate attraction (without it they sink into the cathode)")
+    if not ({"van_der_waals", "double_layer"} & set(names)):
+        raise InputError("effects.electrode.dlvo", True, "false, or add effect van_der_waals and/or double_layer "
+                         "(the sphere-plate terms follow the pair terms the scene has)")
+    n_groups = 1 + len(model.classes) + model.n_types
+    if n_groups > MAX_GROUPS:
+        raise InputError("numerics.state_bins", model.data["numerics"]["state_bins"],
+                         f"<= {(MAX_GROUPS - 1 - len(model.classes)) // len(model.classes)} with effects.electrode.dlvo "
+                         f"and {len(model.classes)} size classes: one LAMMPS group per atom type, LAMMPS allows "
+                         f"{MAX_GROUPS} groups")
+
+
+def _wall_functions(model, t):
+    """Force (1e-9 N, + = away from the cathode) and energy (1e-15 J) of atom type t vs centre distance y (um)."""
+    d, names = model.data, model.names
+    S = len(model.classes)
+    b, c = divmod(t - 1, S)
+    bb, cl = model.bins[b], model.classes[c]
+    a = cl.radius_m
+    hmin = d["numerics"]["h_min_nm"] * 1e-9
+    eps = d["suspension"]["eps_r"]
+    zw, H = _wall_params(model)
+    vdw, edl = "van_der_waals" in names, "double_layer" in names
+
+    def force_N(h):  # noqa: N802
+        hc = np.maximum(h, hmin)
+        f = np.zeros_like(hc)
+        if vdw:
+            f = f + dlvo.vdw_force_sphere_plate(hc, a, H, hmin)
+        if edl:
+            f = f + dlvo.edl_force_sphere_plate(hc, a, bb.zeta_V, zw, bb.kappa_per_m, eps)
+        return f
+
+    def energy_J(h):  # noqa: N802
+        hc = np.maximum(h, hmin)
+        e = np.zeros_like(hc)
+        if vdw:
+            e = e + dlvo.vdw_energy_sphere_plate(hc, a, H, hmin)
+        if edl:
+            e = e + dlvo.edl_energy_sphere_plate(hc, a, bb.zeta_V, zw, bb.kappa_per_m, eps)
+        return e + np.where(h < hmin, force_N(np.full_like(h, hmin)) * (hmin - h), 0.0)
+
+    def force(y_um):
+        return U.force_to_lammps(force_N(np.asarray(y_um, dtype=float) * 1e-6 - a))
+
+    def energy(y_um):
+        return U.energy_to_lammps(energy_J(np.asarray(y_um, dtype=float) * 1e-6 - a))
+
+    return force, energy, force_N, energy_J
+
+
+def wall_range_um(model, c) -> tuple[float, float, float | None, float]:
+    """(y_inner, y_cut, y_split or None, y_kink) in um for size class c (1-based): centre distance from y = 0."""
+    num = model.data["numerics"]
+    a_um = model.classes[c - 1].radius_m * 1e6
+    h_cut = table_range_um(model, c, c)[1] - 2 * a_um  # the pairs' reach beyond contact
+    y_cut = round(a_um + h_cut, 6)
+    y_in = round(a_um * (1.0 - 2.0 * num["table_inner_overlap"]), 6)
+    hmin_um = num["h_min_nm"] * 1e-3
+    y_split = round(a_um + 20.0 * hmin_um, 6)
+    if y_split > a_um + 0.5 * h_cut:
+        y_split = None
+    return y_in, y_cut, y_split, a_um + hmin_um
+
+
+def _wall_stiffness(model, push) -> tuple[float, float, bool]:
+    """(max restoring stiffness N/m, max attraction N, primary minimum at the wall reachable) over all types."""
+    T = model.data["suspension"]["temperature_K"]
+    hmin = model.data["numerics"]["h_min_nm"] * 1e-9
+    kmax = fatt = 0.0
+    reachable = False
+    for t in range(1, model.n_types + 1):
+        c = (t - 1) % len(model.classes) + 1
+        a = model.classes[c - 1].radius_m
+        y_cut = wall_range_um(model, c)[1]
+        h = hmin + np.geomspace(1e-12, y_cut * 1e-6 - a - hmin, 6000) - 1e-12
+        _, _, force_N, energy_J = _wall_functions(model, t)
+        f = force_N(h)
+        kmax = max(kmax, float(np.max(-np.gradient(f, h))))
+        fatt = max(fatt, float(np.max(-f)))
+        barrier = float(np.max(energy_J(h))) / (K_B * T)
+        if barrier <= BARRIER_KT or float(np.max(f)) <= push:
+            reachable = True
+    return max(kmax, 0.0), fatt, reachable
+
+
+def _aligned_knots(lo0: float, hi: float, n: int, kink: float | None) -> np.ndarray:
+    """n knots evenly spaced, ending at hi, starting at or below lo0, with ``kink`` on a knot."""
+    if kink is None or not lo0 < kink < hi:
+        return np.linspace(lo0, hi, n)
+    k = min(max(int(math.ceil((n - 1) * (kink - lo0) / (hi - lo0))), 1), n - 2)
+    dr = (hi - kink) / (n - 1 - k)
+    r = kink + dr * (np.arange(n) - k)
+    r[-1] = hi
+    return r
+
+
+def _wall_segments(model, t):
+    """[(suffix, lo, hi, kink, force_fn, energy_fn)] of type t: near + far (split) or one segment."""
+    c = (t - 1) % len(model.classes) + 1
+    lo, hi, rs, kink = wall_range_um(model, c)
+    F, E, _, _ = _wall_functions(model, t)
+    if rs is None:
+        return [("", lo, hi, kink, F, E)]
+    f_s, e_s = float(F(np.array([rs]))[0]), float(E(np.array([rs]))[0])
+
+    def far_f(r):
+        return F(np.maximum(r, rs))
+
+    def far_e(r):
+        r = np.asarray(r, dtype=float)
+        return np.where(r >= rs, E(np.maximum(r, rs)), e_s + f_s * (rs - r))
+
+    def near_f(r):
+        return np.where(np.asarray(r) < rs, F(np.minimum(r, rs)) - f_s, 0.0)
+
+    def near_e(r):
+        return np.where(np.asarray(r) < rs, E(np.minimum(r, rs)) - far_e(r), 0.0)
+
+    return [("NEAR", lo, rs, kink, near_f, near_e), ("FAR", lo, hi, rs, far_f, far_e)]
+
+
+def _wall_error(lo, hi, n, kink, fn, f_total, floor) -> float:
+    r = _aligned_knots(lo, hi, n, kink)
+    fk = fn(r)
+    frac = np.array([0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875])
+    p = (r[:-1, None] + (r[1:] - r[:-1])[:, None] * frac[None, :]).ravel()
+    approx = np.interp(p, r, fk)
+    return float(np.max(np.abs(approx - fn(p)) / np.maximum(np.abs(f_total(p)), floor)))
+
+
+def _build_wall_tables(model: Model) -> None:
+    num = model.data["numerics"]
+    tol, n_max = num["table_tolerance"], num["table_max_points"]
+    segs = {t: _wall_segments(model, t) for t in range(1, model.n_types + 1)}
+    totals = {t: _wall_functions(model, t)[0] for t in segs}
+    fmax = 0.0
+    for t in segs:
+        c = (t - 1) % len(model.classes) + 1
+        lo, hi, _, kink = wall_range_um(model, c)
+        fmax = max(fmax, float(np.max(np.abs(totals[t](np.linspace(kink, hi, 2000))))))
+    floor = force_floor_lammps(model, fmax)
+    levels = len(next(iter(segs.values())))
+    n_level = []
+    for lev in range(levels):
+        def worst(n, lev=lev):
+            return max(_wall_error(s[lev][1], s[lev][2], n, s[lev][3], s[lev][4], totals[t], floor)
+                       for t, s in segs.items())
+        n_lo, n = None, 101
+        while worst(n) > tol / levels:
+            if n >= n_max:
+                raise InputError("numerics.table_tolerance", tol, f"needs more than {n_max} electrode table points "
+                                 "(raise numerics.table_max_points or loosen the tolerance)")
+            n_lo, n = n, min(n_max, int(n * 1.5) | 1)
+        while n_lo is not None and n - n_lo > max(2, n // 33):
+            mid = (n_lo + n) // 2
+            if worst(mid) <= tol / levels:
+                n = mid
+            else:
+                n_lo = mid
+        n_level.append(n)
+    tables, err = [], 0.0
+    for t, s in segs.items():
+        out = []
+        for (suffix, lo, hi, kink, fn, en), n in zip(s, n_level, strict=True):
+            r = _aligned_knots(lo, hi, n, kink)
+            out.append((f"WALL_{t}" + (f"_{suffix}" if suffix else ""), r, en(r), fn(r), hi))
+        # the summed segments against the total force
+        c = (t - 1) % len(model.classes) + 1
+        lo, hi, _, _ = wall_range_um(model, c)
+        p = np.linspace(max(seg[1][0] for seg in out), hi, 20001)[:-1]
+        approx = sum(np.interp(p, seg[1], seg[3], right=0.0) * (p < seg[4]) for seg in out)
+        err = max(err, float(np.max(np.abs(approx - totals[t](p)) / np.maximum(np.abs(totals[t](p)), floor))))
+        tables.append({"type": t, "class": c, "segments": out})
+    model.wall_tables, model.wall_n = tables, n_level
+    zw, H = _wall_params(model)
+    model.wall_report = {"n_tables": len(tables), "points": list(n_level), "split": levels == 2,
+                         "max_rel_force_error": err, "force_floor_N": float(U.force_from_lammps(floor)),
+                         "tolerance": tol, "zeta_wall_V": zw, "hamaker_J": H}
+    model.wall_report["bytes"] = sum(len(v.encode()) for v in _wall_table_files(model).values())
+
+
+def _wall_table_files(model) -> dict[str, str]:
+    if not model.wall_tables:
+        return {}
+    files = {}
+    for lev, name in enumerate([WALL_TABLE_FILE, WALL_TABLE_FILE_FAR][:len(model.wall_n)]):
+        out = [f"# sphere-plate DLVO tables (fix wall/table) of scene {model.scene.name} (epd {__version__}); units "
+               "micro: centre distance from the cathode y um, E 1e-15 J, F 1e-9 N (+ = away from the cathode)",
+               f"# worst relative force error {model.wall_report.get('max_rel_force_error', 0.0):.3e}", ""]
+        for tab in model.wall_tables:
+            kw, r, e, f, _ = tab["segments"][lev]
+            out += [kw, f"N {len(r)}", ""]
+            out += [f"{i + 1} {ri:.16g} {ei:.16g} {fi:.16g}" for i, (ri, ei, fi) in enumerate(zip(r, e, f, strict=True))]
+            out.append("")
+        files[name] = "\n".join(out) + "\n"
+    return files
+
+
+# ---------------------------------------------------------------------------------------------
 # time step
 
 
@@ -512,6 +757,14 @@ def _time_step(model: Model) -> None:
         g = model.scene.effect_parameters("gravity")["g_m_s2"]
         drho = abs(d["particles"]["density_kg_m3"] - d["suspension"]["fluid_density_kg_m3"])
         push += max(drho * 4 / 3 * math.pi * c.radius_m**3 * g for c in model.classes)
+    k_w, f_att_w, wall_reachable = 0.0, 0.0, False
+    if model.wall_dlvo:
+        k_w, f_att_w, wall_reachable = _wall_stiffness(model, push)
+        if k_w > 0:
+            if model.integrator == "brownian":
+                limits["overdamped electrode DLVO stiffness gamma/k"] = float(contact.overdamped_dt_limit(gmin, k_w))
+            else:
+                limits["inertial electrode DLVO sqrt(m/k)"] = float(np.sqrt(mmin / k_w))
     k_dlvo, f_att, f_rep = (0.0, 0.0, 0.0)
     if model.has_tables:
         k_dlvo, f_att, f_rep = _max_restoring_stiffness(model)
@@ -533,11 +786,18 @@ def _time_step(model: Model) -> None:
         load = push + (f_att if reachable else 0.0) + K_B * T / (amin * 1e-2)
         e_star_w = float(contact.effective_modulus(model.young_used_Pa, d["particles"]["poisson"]))
         k_c = 0.0
-        for R in ([amin / 2.0] + ([amin] if "electrode" in names else [])):
-            delta = float(contact.hertz_overlap_for_force(load, e_star_w, R))
+        load_w = push + (f_att_w if wall_reachable else 0.0) + K_B * T / (amin * 1e-2)
+        for R, ld in ([(amin / 2.0, load)] + ([(amin, load_w)] if "electrode" in names else [])):
+            delta = float(contact.hertz_overlap_for_force(ld, e_star_w, R))
             k_c = max(k_c, float(contact.hertz_stiffness(delta, e_star_w, R)))
             if R == amin / 2.0:
                 model.contact_overlap_frac = delta / (2.0 * amin)
+            else:
+                model.wall_overlap_frac = delta / amin
+        if model.wall_dlvo:
+            notes.append(f"electrode: load {load_w:.3e} N"
+                         f"{' (+ sphere-plate attraction)' if wall_reachable else ''}, Hertz overlap "
+                         f"{100 * model.wall_overlap_frac:.3g} % of the radius")
         notes.append(f"Hertz stiffness {k_c:.3e} N/m at the load {load:.3e} N (push {push:.3e} N"
                      f"{', + DLVO attraction' if reachable else ', primary minimum behind a barrier'}); overlap "
                      f"{100 * model.contact_overlap_frac:.3g} % of the contact distance")
@@ -553,6 +813,15 @@ def _time_step(model: Model) -> None:
                              f"numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = {100 * inner / OVERLAP_MARGIN:.3g} %"
                              f"; stiffen the contact or raise table_inner_overlap to "
                              f">= {OVERLAP_MARGIN * model.contact_overlap_frac:.2g} (more table points)")
+        if model.wall_dlvo and OVERLAP_MARGIN * model.wall_overlap_frac > 2.0 * inner:
+            need = num["contact_softening"] * (OVERLAP_MARGIN * model.wall_overlap_frac / (2.0 * inner)) ** 1.5
+            raise InputError("numerics.contact_softening", num["contact_softening"],
+                             f">= {need:.2g}: the Hertz overlap with the cathode under the largest load ({load_w:.3g} N"
+                             f"{', sphere-plate DLVO attraction' if wall_reachable else ''}) is "
+                             f"{100 * model.wall_overlap_frac:.3g} % of the radius, deeper than the electrode tables "
+                             f"reach (2 x numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = "
+                             f"{200 * inner / OVERLAP_MARGIN:.3g} %); stiffen the contact or raise table_inner_overlap "
+                             f"to >= {OVERLAP_MARGIN * model.wall_overlap_frac / 2:.2g}")
         if model.integrator == "brownian":
             limits["overdamped contact gamma/k_Hertz"] = float(contact.overdamped_dt_limit(gmin, k_c))
         else:
@@ -719,6 +988,7 @@ class DeckContext:
     def __init__(self, model: Model, resume_step: int = 0):
         self.model = model
         self.resume_step = resume_step
+        self.resume = resume_step > 0
         self.variables: list[tuple[str, str, str]] = []
         self._var_names: set = set()
         self.initial: list[str] = []
@@ -774,7 +1044,42 @@ class DeckContext:
         return lines
 
     def wall_table_lines(self, params) -> list[str]:
-        raise InputError("effects.electrode.dlvo", True, "false (sphere-plate DLVO tables are not implemented yet)")
+        """Groups (one per atom type) and fix wall/table commands of the electrode's sphere-plate DLVO."""
+        m = self.model
+        rep = m.wall_report
+        dynamic = "electrolysis" in m.names
+        split = rep["split"]
+        lines = [f"# sphere-plate DLVO: cathode zeta {rep['zeta_wall_V'] * 1e3:g} mV, Hamaker {rep['hamaker_J']:.4g} J; "
+                 f"{rep['n_tables']} tables ({WALL_TABLE_FILE}" + (f" near, {WALL_TABLE_FILE_FAR} far" if split else "")
+                 + f"), N = {rep['points']}, worst relative force error {rep['max_rel_force_error']:.3e}",
+                 "# one group per atom type (state bin x size class) and its table"
+                 + ("; dynamic groups follow the flags i_wall_N = (type == N) that the callback sets" if dynamic else "")]
+        n_near = self.var("wall_n_near" if split else "wall_n", m.wall_n[0], "points of the electrode tables"
+                          + (" (near)" if split else ""))
+        n_far = self.var("wall_n_far", m.wall_n[1], "points of the electrode tables (far)") if split else None
+        if dynamic:
+            flags = " ".join(f"i_wall_{t}" for t in range(1, m.n_types + 1))
+            self.add_property([f"fix epd_wall_flags all property/atom {flags} ghost no"])
+            self.add_initial([f"set type {t} i_wall_{t} 1" for t in range(1, m.n_types + 1)])
+        for tab in m.wall_tables:
+            t, c = tab["type"], tab["class"]
+            g = f"wall_t{t}"
+            if dynamic:
+                lines.append(f"group {g} dynamic all property wall_{t}  # the flag i_wall_{t}")
+            elif not self.resume:
+                lines.append(f"group {g} type {t}")
+            lo, hi, rs, _ = wall_range_um(m, c)
+            rc = self.var(f"wall_rc_s{c}", hi, "electrode table cutoff (um from y = 0)")
+            if split:
+                rsv = self.var(f"wall_rsplit_s{c}", rs, "electrode near/far split (um from y = 0)")
+                lines.append(f"fix electrode_dlvo_t{t} {g} wall/table linear {n_near} ylo EDGE {WALL_TABLE_FILE} "
+                             f"WALL_{t}_NEAR {rsv}")
+                lines.append(f"fix electrode_dlvo_far_t{t} {g} wall/table linear {n_far} ylo EDGE {WALL_TABLE_FILE_FAR} "
+                             f"WALL_{t}_FAR {rc}")
+            else:
+                lines.append(f"fix electrode_dlvo_t{t} {g} wall/table linear {n_near} ylo EDGE {WALL_TABLE_FILE} "
+                             f"WALL_{t} {rc}")
+        return lines
 
 
 def _pair_style(ctx) -> list[str]:
@@ -887,6 +1192,10 @@ def _header(model: Model, resume) -> str:
         lines.append(f"DLVO tables: {r['n_tables']} type pairs x N = {r['points']}, worst relative force error "
                      f"{r['max_rel_force_error']:.2e}; state bins K = {len(model.bins)}, size classes "
                      f"{len(model.classes)}, atom types {model.n_types}")
+    if model.wall_tables:
+        r = model.wall_report
+        lines.append(f"ELECTRODE DLVO: {r['n_tables']} wall tables x N = {r['points']}, worst relative force error "
+                     f"{r['max_rel_force_error']:.2e}; cathode zeta {r['zeta_wall_V'] * 1e3:g} mV")
     if model.table_report.get("cutoff_note"):
         lines.append(model.table_report["cutoff_note"])
     lines += [f"WARNING: {w}" for w in model.warnings]
@@ -905,7 +1214,7 @@ def build_deck(scene: Scene) -> Deck:
             if h is not None:
                 handlers.append(h)
     cb = CallbackSpec(CALLBACK_FIX, model.data["numerics"]["callback_interval"], tuple(handlers)) if handlers else None
-    files = {DATA_FILE: _data_file(model), **_table_files(model)}
+    files = {DATA_FILE: _data_file(model), **_table_files(model), **_wall_table_files(model)}
     bb = model.bins[model.bulk_bin]
     d = model.data
     inter = {"radius_m": model.classes[0].radius_m, "hamaker_J": d["particles"]["hamaker_J"],
@@ -916,7 +1225,7 @@ def build_deck(scene: Scene) -> Deck:
                 thermo_every=model.every["thermo"], callback=cb, seed=d["numerics"]["seed"],
                 dt_limit_s=min(model.dt_limits.values()) if model.dt_limits else math.inf,
                 dt_limits=dict(model.dt_limits), interaction=inter, table_report=dict(model.table_report),
-                warnings=tuple(model.warnings), _model=model)
+                warnings=tuple(model.warnings), wall_report=dict(model.wall_report), _model=model)
 
 
 # ---------------------------------------------------------------------------------------------

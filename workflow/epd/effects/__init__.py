@@ -14,7 +14,7 @@ brownian        fix brownian rng gaussian (brownian) / fix langevin (dem)
 drift           fix efield with the electrophoretic charge q = gamma mu E/(qe2f E_ref)
 electrolysis    fix property/atom d_pH d_zeta_V d_kappa_per_m + fix external pf/callback (Python)
 gravity         fix addforce (weight minus buoyancy)
-electrode       fix wall/reflect ylo (+ fix wall/table sphere-plate DLVO when dlvo: true)
+electrode       fix wall/reflect ylo (+ fix wall/table per atom type, dynamic groups, when dlvo: true)
 =============== ==========================================================================
 """
 

@@ -11,15 +11,22 @@ class Electrode(Effect):
 
     Always a reflecting backstop ``fix wall/reflect ylo EDGE`` (no particle is lost through the cathode);
     with effect contact, Hertz contact with the wall (``fix wall/gran``, in the contact section).
-    ``dlvo: true`` adds the sphere-plate DLVO force: vdW V = -(H/6)[a/h + a/(h + 2a) + ln(h/(h + 2a))] and
-    EDL V = 4 pi eps0 eps_r a psi_p psi_w exp(-kappa h) (epd.physics.dlvo, h = y - a, m; J), as
-    ``fix wall/table`` per atom type (dynamic groups follow the type changes of the callback, every step).
+    ``dlvo: true`` adds the sphere-plate DLVO force (epd.physics.dlvo, h = y - a in m, F in N, + = away):
+    vdW F = -(2/3) H a^3/(h^2 (h + 2a)^2) and EDL F = kappa 4 pi eps0 eps_r a zeta_p zeta_w exp(-kappa h),
+    the total held at its h_min value below h_min (as the pair tables), tabulated per atom type (state bin x
+    size class) to numerics.table_tolerance as ``fix wall/table`` (near and far tables, like the pairs).
+    zeta_w = ``zeta_mV``: under current the cathode is negatively charged; the paper gives no value, the
+    default -30 mV (the magnitude of the particles' zeta below pH 5, opposite sign) is an assumption.
     """
 
     name = "electrode"
     parameters = {
-        "dlvo": F("bool", False, "add the sphere-plate DLVO force of the cathode"),
-        "psi_mV": F("float", 0.0, "surface potential of the cathode for the EDL term", "mV", -300, 300),
+        "dlvo": F("bool", False, "add the sphere-plate DLVO force of the cathode (needs effect contact)"),
+        "zeta_mV": F("float", -30.0, "zeta (diffuse-layer) potential of the cathode in the EDL term; negative: a "
+                     "cathode under current is negatively charged (value assumed, the paper gives none)", "mV",
+                     -300, 300),
+        "hamaker_J": F("float_or_auto", "auto", "Hamaker constant particle/water/cathode; 'auto' = "
+                       "particles.hamaker_J", "J", 0, 1e-18),
     }
 
     def to_lammps(self, ctx) -> str:

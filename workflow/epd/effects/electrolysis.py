@@ -16,7 +16,8 @@ class Electrolysis(Effect):
     epd.physics.electrochem.local_state(conditions, y, t) gives pH(y, t), kappa(y, t) and the local field
     E = j/sigma(y, t). The handler sets, for each local atom: d_pH, d_zeta_V = zeta(pH) (V),
     d_kappa_per_m (1/m) (``fix property/atom``); its atom type = (state bin of pH) x size classes +
-    size class + 1, so its pair tables switch to the bin's (zeta, kappa); and, with effect drift, its
+    size class + 1, so its pair tables (and, with electrode dlvo, its wall table: flags i_wall_N) switch to the
+    bin's (zeta, kappa); and, with effect drift, its
     electrophoretic charge q = gamma mu(zeta, kappa, a) E(y, t)/(qe2f E_ref). LAMMPS:
     ``fix epd_callback all external pf/callback N 1`` (N = numerics.callback_interval).
     """
@@ -50,7 +51,7 @@ class StateHandler:
     """Callable ``handler(cb)``: set type, q and d_pH/d_zeta_V/d_kappa_per_m of local atoms from the pH model."""
 
     def __init__(self, conditions, zeta_curve, edges, n_classes, class_radii_m, gamma, field_ref_lammps, drift,
-                 viscosity, eps_r):
+                 viscosity, eps_r, wall_types=0):
         self.conditions = conditions
         self.zeta = zeta_curve
         self.edges = np.asarray(edges, dtype=float)
@@ -61,12 +62,14 @@ class StateHandler:
         self.drift = bool(drift)
         self.viscosity = viscosity
         self.eps_r = eps_r
+        self.wall_types = int(wall_types)  # > 0: set the flags i_wall_N = (type == N) of the electrode groups
 
     @classmethod
     def from_context(cls, ctx):
         return cls(ctx.conditions, ctx.zeta_curve, ctx.bin_edges, len(ctx.classes), [c.radius_m for c in ctx.classes],
                    [c.gamma for c in ctx.classes], ctx.field_ref_lammps if ctx.field_ref_lammps else 1.0,
-                   "drift" in ctx.names, ctx.data["suspension"]["viscosity_Pa_s"], ctx.data["suspension"]["eps_r"])
+                   "drift" in ctx.names, ctx.data["suspension"]["viscosity_Pa_s"], ctx.data["suspension"]["eps_r"],
+                   ctx.model.n_types if ctx.model.wall_tables else 0)
 
     def state(self, y_m, t_s, radius_m):
         """(type, q, pH, zeta_V, kappa_per_m) for atoms at heights y_m (m) at time t_s (s)."""
@@ -95,3 +98,5 @@ class StateHandler:
         cb.props["d_pH"][:n] = ph
         cb.props["d_zeta_V"][:n] = zeta
         cb.props["d_kappa_per_m"][:n] = kappa
+        for t in range(1, self.wall_types + 1):
+            cb.props[f"i_wall_{t}"][:n] = typ == t
