@@ -32,7 +32,16 @@ into contact, where the Hertz limit applies); inertial sqrt(m/k) and 2 m/gamma; 
 and DLVO, the well resolution sqrt(2 D dt) <= 1/(10 kappa_max). The Hertz stiffness is taken at the
 overlap where the Hertz force balances the largest compressive load: the drift/gravity push plus,
 when the primary minimum is reachable (no barrier above 15 kT that the push cannot overcome), the
-deepest DLVO attraction. ``dt_s: auto`` takes ``dt_safety`` x the smallest limit.
+deepest DLVO attraction. ``dt_s: auto`` takes ``dt_safety`` x the smallest limit. A larger ``dt_s`` is refused
+with the limit and a suggested step, unless ``numerics.allow_unstable_dt`` (then Deck.warnings, the header and
+run.json say so). The Hertz overlap under that load must stay within numerics.table_inner_overlap / 3 of the
+contact distance (the tables' reach; for the electrode tables 2 x that of the radius): a contact softened below
+the DLVO attraction is refused at build (naming the softening that works) instead of stopping LAMMPS mid-run
+with "Pair distance < table inner cutoff" the first time two particles coagulate.
+
+Cutoffs: the energies left at the table cutoff are reported in the header; when numerics.max_cutoff_nm cuts the
+double layer where it is still above 1e-3 kT (pure water: 1/kappa ~ 1 um) the deck warns (header, Deck.warnings,
+run.json) with the cutoff that would remove it; the cap itself is kept (raising it is a cost decision).
 """
 
 from __future__ import annotations
