@@ -743,6 +743,12 @@ def _max_restoring_stiffness(model) -> tuple[float, float, float]:
     return max(kmax, 0.0), max(fatt, 0.0), frep
 
 
+
+def _round_down_2_digits(x: float) -> float:
+    """x rounded *down* to two significant digits (a step never rounds above its limit)."""
+    e = math.floor(math.log10(x)) - 1
+    return math.floor(x / 10.0**e * (1 + 1e-12)) * 10.0**e
+
 def _time_step(model: Model) -> None:
     d, names = model.data, model.names
     num = d["numerics"]
@@ -848,10 +854,10 @@ def _time_step(model: Model) -> None:
             dt = 1e-6
             notes.append("no stiff interaction: auto dt = 1e-6 s")
         else:
-            dt = float(f"{num['dt_safety'] * limit:.2g}")
+            dt = _round_down_2_digits(num["dt_safety"] * limit)
     elif dt > limit:
         which = min(limits, key=limits.get)
-        suggest = float(f"{num['dt_safety'] * limit:.2g}")
+        suggest = _round_down_2_digits(num["dt_safety"] * limit)
         if not num["allow_unstable_dt"]:
             raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "
                              "(or soften contacts with numerics.contact_softening)")

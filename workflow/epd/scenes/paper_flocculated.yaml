@@ -1,15 +1,20 @@
-# Paper section 4, Fig. 4a: pH 4, 0.2 mA/cm^2, 2 s of current, 300 particles in 2D;
-# Mg(OH)2 1.0 mmol/l (stable < 0.1, flocculated 0.1..2.7, coagulated > 2.7 mmol/l).
+# Paper section 4, Fig. 4a: pH 4, 0.2 mA/cm^2, 2 s of current, 300 particles in 2D at a particle
+# area fraction of 0.3 in the zone ahead of the cathode (the diagrams' second axis).
+# Mg(OH)2 0.5 mmol/l. With the paper closure the bulk pair landscape gives a 178 kT barrier and a 6.6 kT secondary minimum (flocculated);
+# the paper's boundaries (stable < 0.1, coagulated > 2.7 mmol/l) follow from the same landscape.
+# Numerics are the same in all three: h_min 2 nm keeps a ~300 kT deep (irreversible) primary minimum
+# but presses a 4x softer contact than 0.4 nm, and dt = the smallest limit (dt_safety 1), so 2 s
+# of coagulation take 25 M steps rather than 140 M.
 name: paper_flocculated
-description: Paper Fig. 4a, flocculated state (pH 4, 0.2 mA/cm2, Mg(OH)2 1.0 mM, 2 s)
+description: Paper Fig. 4a, flocculated state (pH 4, 0.2 mA/cm2, Mg(OH)2 0.5 mM, 2 s)
 particles: {count: 300}
-suspension: {ph0: 4.0, mg_mM: 1.0}
+suspension: {ph0: 4.0, mg_mM: 0.5}
 process: {current_density_mA_cm2: 0.2, duration_s: 2.0}
 domain:
   dimension: 2
   size_um: [40.0, 60.0]
-  suspension: {y_min_um: 1.0, fraction: 0.1}
+  suspension: {y_min_um: 1.0, fraction: 0.3}
 effects: [van_der_waals, double_layer, contact, drag, brownian, drift, electrolysis, electrode]
 integrator: brownian
-numerics: {contact_softening: 1.0e-5, state_bins: 8, callback_interval: 100}
+numerics: {contact_softening: 1.0e-5, h_min_nm: 2.0, dt_safety: 1.0, state_bins: 8, callback_interval: 100}
 outputs: {dump_interval_s: 0.02, thermo_interval_s: 0.01, restart_interval_s: 0.1}
