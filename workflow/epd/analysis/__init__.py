@@ -1,0 +1,41 @@
+"""Analysis of LAMMPS dumps (MDAnalysis ``LAMMPSDUMP`` reader): deposit, packing, order, clusters, state.
+
+Public API (each analysis in the style of MDAnalysis's ``AnalysisBase``: settings in the
+constructor, ``run()`` returns the object, results on ``.results``)::
+
+    from epd.analysis import DumpTrajectory, DepositAnalysis, PackingDensity, Region
+
+    traj = DumpTrajectory("run/dump.lammpstrj")            # run.json beside it gives units, dt, interaction
+    a = DepositAnalysis(traj).run()                         # everything, one pass
+    a.final["packing_density"], a.final["psi6"], a.final["state"], a.t_c_s
+
+    # one quantity, of a region the user names (absolute coordinates in m)
+    phi = PackingDensity(traj, selection=Region(y_min_m=2e-6, y_max_m=8e-6)).run().results.packing_density
+
+Modules: :mod:`.dump` (reading, units, corrupt frames), :mod:`.laguerre` (power tessellation),
+:mod:`.neighbors`, :mod:`.deposit` (deposit, front, band, regions), :mod:`.packing`,
+:mod:`.order` (psi6, Q6), :mod:`.profiles`, :mod:`.bonds` (DLVO well of each pair),
+:mod:`.clusters` (sizes, fractal dimension), :mod:`.state` (stable / flocculated / coagulated,
+t_c), :mod:`.pipeline` (all at once, JSON and CSV). The criteria are in the module docstrings
+and in README.md beside this file.
+"""
+
+from .base import FrameAnalysis, run_analyses
+from .bonds import Bonds, BondClassifier
+from .clusters import Clusters
+from .deposit import Deposit, DepositSettings, Region, find_deposit
+from .dump import DumpFrameError, DumpTrajectory, Frame, Interaction, open_dump, write_dump
+from .neighbors import NeighborList, local_density, neighbor_list
+from .order import BondOrder
+from .packing import PackingDensity, packing_density
+from .pipeline import DepositAnalysis
+from .profiles import Profiles
+from .state import STATES, CoagulationTime, StateCriteria, SuspensionState
+
+__all__ = [
+    "BondClassifier", "BondOrder", "Bonds", "Clusters", "CoagulationTime", "Deposit", "DepositAnalysis",
+    "DepositSettings", "DumpFrameError", "DumpTrajectory", "Frame", "FrameAnalysis", "Interaction",
+    "NeighborList", "PackingDensity", "Profiles", "Region", "STATES", "StateCriteria", "SuspensionState",
+    "find_deposit", "local_density", "neighbor_list", "open_dump", "packing_density", "run_analyses",
+    "write_dump",
+]

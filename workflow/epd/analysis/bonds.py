@@ -1,0 +1,183 @@
+"""Classification of particle pairs by the DLVO well they sit in (uses :mod:`epd.physics.dlvo`).
+
+For every pair with surface gap h <= ``search_gap_m`` (default half the mean radius) the pair
+energy V(h) = ``dlvo_energy(h, a_i, a_j, psi_i, psi_j, kappa_ij, ...)`` is evaluated exactly,
+with psi = the zeta potential (per-atom column ``d_zeta_V`` when the dump has it, else the bulk
+``interaction.zeta_V``) and kappa_ij the mean of the two particles' ``d_kappa_per_m`` (else the
+bulk value). The pair's landscape (``dlvo_landscape``) gives the barrier. A pair is *bound*
+when V(h) <= -``bound_kT`` (default 1 kT), and then
+
+- **primary** (coagulated contact) if the landscape has an effective barrier
+  (>= ``Landscape.BARRIER_MIN_KT`` = 10 kT) and h <= its position, or if it has none and the
+  pair is in contact (h <= ``contact_gap_factor`` x (a_i + a_j)/2, as for the deposit);
+- **secondary** (flocculated) if the barrier is effective and h is beyond it;
+- **none** otherwise (also every unbound pair).
+
+Landscapes are computed once per distinct parameter set, with psi rounded to
+``psi_quantum_V`` (0.5 mV), kappa and the radii to ``rel_quantum`` (1 %) on a log scale, and
+cached across frames; the energies themselves use the unrounded values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import K_B
+from ..errors import InputError
+from .dump import Frame, Interaction
+from .neighbors import pairs_within_gap
+
+NONE, SECONDARY, PRIMARY = 0, 1, 2
+KIND_NAMES = {NONE: "none", SECONDARY: "secondary", PRIMARY: "primary"}
+
+
+@dataclass
+class Bonds:
+    """Classified pairs (i < j) of one frame: gap h (m), energy (kT), kind (0 none, 1 secondary, 2 primary)."""
+
+    n: int
+    i: np.ndarray
+    j: np.ndarray
+    h_m: np.ndarray
+    energy_kT: np.ndarray  # noqa: N815
+    kind: np.ndarray
+
+    def of_kind(self, *kinds) -> np.ndarray:
+        return np.isin(self.kind, kinds)
+
+    def particle_kind(self) -> np.ndarray:
+        """Strongest bond of each particle (N,): 2 if any primary bond, else 1 if any secondary, else 0."""
+        out = np.zeros(self.n, dtype=np.int8)
+        np.maximum.at(out, self.i, self.kind)
+        np.maximum.at(out, self.j, self.kind)
+        return out
+
+    def counts(self) -> dict:
+        return {KIND_NAMES[k]: int(np.sum(self.kind == k)) for k in (PRIMARY, SECONDARY, NONE)}
+
+
+def _dlvo():
+    from ..physics import dlvo  # the lead's module (docs/physics_api.md)
+
+    return dlvo
+
+
+class BondClassifier:
+    """Classifies pairs by DLVO well (see the module docstring). Settings are checked here."""
+
+    def __init__(self, interaction: Interaction | None = None, bound_kT: float = 1.0,  # noqa: N803
+                 search_gap_m: float | None = None, contact_gap_factor: float = 0.25,
+                 psi_quantum_V: float = 0.5e-3, rel_quantum: float = 0.01,  # noqa: N803
+                 zeta_column: str = "d_zeta_V", kappa_column: str = "d_kappa_per_m"):
+        if not (np.isfinite(bound_kT) and bound_kT >= 0):
+            raise InputError("bound_kT", bound_kT, "a finite energy >= 0 (in kT)")
+        if search_gap_m is not None and not (np.isfinite(search_gap_m) and search_gap_m > 0):
+            raise InputError("search_gap_m", search_gap_m, "None or a length > 0 m")
+        if not (np.isfinite(contact_gap_factor) and contact_gap_factor >= 0):
+            raise InputError("contact_gap_factor", contact_gap_factor, "a finite number >= 0")
+        if not psi_quantum_V > 0 or not rel_quantum > 0:
+            raise InputError("quantum", (psi_quantum_V, rel_quantum), "both > 0")
+        self.interaction = interaction
+        self.bound_kT = float(bound_kT)
+        self.search_gap_m = search_gap_m
+        self.contact_gap_factor = float(contact_gap_factor)
+        self.psi_quantum_V = float(psi_quantum_V)
+        self.rel_quantum = float(rel_quantum)
+        self.zeta_column, self.kappa_column = zeta_column, kappa_column
+        self._landscapes: dict = {}
+
+    def __repr__(self) -> str:
+        return (f"BondClassifier(bound_kT={self.bound_kT}, search_gap_m={self.search_gap_m}, "
+                f"contact_gap_factor={self.contact_gap_factor})")
+
+    def _inter(self, frame: Frame) -> Interaction:
+        return self.interaction or frame.interaction
+
+    def particle_parameters(self, frame: Frame):
+        """psi (V) and kappa (1/m) per particle (N,), from the per-atom columns or the bulk values."""
+        it = self._inter(frame)
+        z = frame.column(self.zeta_column)
+        k = frame.column(self.kappa_column)
+        psi = np.full(frame.n, it.zeta_V) if z is None else np.asarray(z, dtype=float)
+        kappa = np.full(frame.n, it.kappa_per_m) if k is None else np.asarray(k, dtype=float)
+        return psi, kappa
+
+    def landscape(self, a1, a2, psi1, psi2, kappa, interaction: Interaction):
+        """The (cached) ``dlvo_landscape`` of a quantised parameter set."""
+        q = self.psi_quantum_V
+        lr = np.log1p(self.rel_quantum)
+        if a2 < a1:
+            a1, a2, psi1, psi2 = a2, a1, psi2, psi1
+        key = (round(np.log(a1) / lr), round(np.log(a2) / lr), round(psi1 / q), round(psi2 / q),
+               round(np.log(kappa) / lr), interaction.hamaker_J, interaction.eps_r, interaction.temperature_K,
+               interaction.h_min_m)
+        if key not in self._landscapes:
+            self._landscapes[key] = _dlvo().dlvo_landscape(
+                float(np.exp(key[0] * lr)), float(np.exp(key[1] * lr)), key[2] * q, key[3] * q,
+                float(np.exp(key[4] * lr)), hamaker_J=interaction.hamaker_J, eps_r=interaction.eps_r,
+                temperature_K=interaction.temperature_K, h_min=interaction.h_min_m)
+        return self._landscapes[key]
+
+    def classify(self, frame: Frame) -> Bonds:
+        """Classified pairs of ``frame`` (cached per frame and classifier)."""
+        key = ("bonds", self)
+        if key in frame.cache:
+            return frame.cache[key]
+        dlvo = _dlvo()
+        it = self._inter(frame)
+        gap = self.search_gap_m if self.search_gap_m is not None else 0.5 * frame.mean_radius_m
+        i, j, _, h = pairs_within_gap(frame, gap)
+        a = frame.radii_m
+        psi, kap = self.particle_parameters(frame)
+        kT = K_B * it.temperature_K
+        ai, aj = a[i], a[j]
+        kij = 0.5 * (kap[i] + kap[j])
+        if np.any(~np.isfinite(kij)) or np.any(kij <= 0):
+            raise InputError(self.kappa_column, "non-positive or non-finite", "kappa > 0 1/m for every particle")
+        e = dlvo.dlvo_energy(h, ai, aj, psi[i], psi[j], kij, hamaker_J=it.hamaker_J, eps_r=it.eps_r,
+                             h_min=it.h_min_m) / kT
+        bound = e <= -self.bound_kT
+        kind = np.zeros(i.size, dtype=np.int8)
+        contact = h <= self.contact_gap_factor * 0.5 * (ai + aj)
+        idx = np.nonzero(bound)[0]
+        if idx.size:
+            # one landscape per distinct quantised parameter set among the bound pairs
+            q = self.psi_quantum_V
+            lr = np.log1p(self.rel_quantum)
+            lo_a = np.minimum(ai[idx], aj[idx])
+            swap = aj[idx] < ai[idx]
+            p1 = np.where(swap, psi[j][idx], psi[i][idx])
+            p2 = np.where(swap, psi[i][idx], psi[j][idx])
+            hi_a = np.maximum(ai[idx], aj[idx])
+            keys = np.column_stack([np.round(np.log(lo_a) / lr), np.round(np.log(hi_a) / lr), np.round(p1 / q),
+                                    np.round(p2 / q), np.round(np.log(kij[idx]) / lr)])
+            uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+            inv = np.asarray(inv).ravel()
+            barrier_h = np.empty(uniq.shape[0])
+            for u, row in enumerate(uniq):
+                ls = self.landscape(float(np.exp(row[0] * lr)), float(np.exp(row[1] * lr)), row[2] * q, row[3] * q,
+                                    float(np.exp(row[4] * lr)), it)
+                effective = ls.barrier_kT is not None and ls.barrier_kT >= ls.BARRIER_MIN_KT
+                barrier_h[u] = ls.barrier_h_m if effective else np.nan
+            bh = barrier_h[inv]
+            hb = h[idx]
+            has_barrier = np.isfinite(bh)
+            prim = np.where(has_barrier, hb <= np.nan_to_num(bh, nan=0.0), contact[idx])
+            sec = has_barrier & (hb > np.nan_to_num(bh, nan=np.inf))
+            kind[idx[prim]] = PRIMARY
+            kind[idx[sec]] = SECONDARY
+        bonds = Bonds(frame.n, i, j, h, e, kind)
+        frame.cache[key] = bonds
+        return bonds
+
+    def regime(self, frame: Frame, mask: np.ndarray | None = None) -> str | None:
+        """``Landscape.regime`` of the median particle parameters in ``mask`` (None if empty)."""
+        psi, kap = self.particle_parameters(frame)
+        sel = np.ones(frame.n, bool) if mask is None else mask
+        if not sel.any():
+            return None
+        a = float(np.median(frame.radii_m[sel]))
+        p = float(np.median(psi[sel]))
+        return self.landscape(a, a, p, p, float(np.median(kap[sel])), self._inter(frame)).regime
