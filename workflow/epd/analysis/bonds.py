@@ -10,7 +10,9 @@ when V(h) <= -``bound_kT`` (default 1 kT), and then
 - **primary** (coagulated contact) if the landscape has an effective barrier
   (>= ``Landscape.BARRIER_MIN_KT`` = 10 kT) and h <= its position, or if it has none and the
   pair is in contact (h <= ``contact_gap_factor`` x (a_i + a_j)/2, as for the deposit);
-- **secondary** (flocculated) if the barrier is effective and h is beyond it;
+- **secondary** (flocculated) if the barrier is effective, h is beyond it and the secondary well
+  is a flocculating one (at least ``Landscape.SECONDARY_MIN_KT`` = 3 kT deep: a shallower well holds
+  pairs only transiently, so they count as unbound);
 - **none** otherwise (also every unbound pair).
 
 Landscapes are computed once per distinct parameter set, with psi rounded to
@@ -156,16 +158,19 @@ class BondClassifier:
             uniq, inv = np.unique(keys, axis=0, return_inverse=True)
             inv = np.asarray(inv).ravel()
             barrier_h = np.empty(uniq.shape[0])
+            floc_well = np.zeros(uniq.shape[0], dtype=bool)
             for u, row in enumerate(uniq):
                 ls = self.landscape(float(np.exp(row[0] * lr)), float(np.exp(row[1] * lr)), row[2] * q, row[3] * q,
                                     float(np.exp(row[4] * lr)), it)
                 effective = ls.barrier_kT is not None and ls.barrier_kT >= ls.BARRIER_MIN_KT
                 barrier_h[u] = ls.barrier_h_m if effective else np.nan
+                floc_well[u] = (ls.secondary_minimum_kT is not None
+                                and ls.secondary_minimum_kT <= -ls.SECONDARY_MIN_KT)
             bh = barrier_h[inv]
             hb = h[idx]
             has_barrier = np.isfinite(bh)
             prim = np.where(has_barrier, hb <= np.nan_to_num(bh, nan=0.0), contact[idx])
-            sec = has_barrier & (hb > np.nan_to_num(bh, nan=np.inf))
+            sec = has_barrier & (hb > np.nan_to_num(bh, nan=np.inf)) & floc_well[inv]
             kind[idx[prim]] = PRIMARY
             kind[idx[sec]] = SECONDARY
         bonds = Bonds(frame.n, i, j, h, e, kind)

@@ -203,8 +203,16 @@ class Landscape:
     interior minimum beyond the barrier. ``regime`` classifies the pair:
 
     - ``coagulated``: no barrier, or barrier < 10 kT (crossed within the run's seconds);
-    - ``flocculated``: a barrier of at least 10 kT and a secondary minimum at least 1.5 kT deep;
-    - ``stable``: a barrier of at least 10 kT and a secondary minimum shallower than 1.5 kT.
+    - ``flocculated``: a barrier of at least 10 kT and a secondary minimum at least 3 kT deep
+      (a pair escapes such a well at a rate ~ e^-3, i.e. it outlives ~20 diffusion times);
+    - ``stable``: a barrier of at least 10 kT and a secondary minimum shallower than 3 kT.
+
+    Applied to the Nernst-layer surface after 2 s (pH 4, 0.2 mA/cm2, paper closure) these
+    thresholds put the stable/flocculated boundary at 0.09 mM Mg(OH)2 and the loss of the
+    barrier near 3 mM, the paper's Fig. 4a boundaries (0.1 and 2.7 mM); at pH 4 without
+    electrolyte the barrier falls below 10 kT at 1.35 mA/cm2 (Fig. 4c: fast coagulation above
+    1.3); the depth threshold lies between 2.2 kT (stable at 0.02 mM) and 3.9 kT (physics.md's
+    flocculated 1/kappa = 10 nm case).
     """
 
     barrier_kT: float | None
@@ -215,7 +223,7 @@ class Landscape:
     regime: str
 
     BARRIER_MIN_KT = 10.0
-    SECONDARY_MIN_KT = 1.5
+    SECONDARY_MIN_KT = 3.0
 
     def to_dict(self) -> dict:
         return asdict(self)
