@@ -1,15 +1,13 @@
-"""``epd demo``: the README's main job on the small default conditions.
+"""``epd demo``: the README's main job on the small default scene.
 
-Prints and plots the physics of the default scene: the DLVO landscape of the bulk
-suspension and of the alkaline Nernst layer, and the pH profile in front of the cathode
-(both closures). When the simulator is installed (``epd.run``), it then runs the small
-``default`` scene and draws the deposit.
+Prints and plots the physics of the default conditions (the DLVO landscape and the pH
+profile in front of the cathode, both closures), then runs the small ``default`` scene with
+LAMMPS (about a minute), analyses its dump and draws the deposit (paper Fig. 3 style).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 from pathlib import Path
 
@@ -72,8 +70,29 @@ def run(args) -> int:
             print(f"  {r['x_um']:8.0f} {r['pH']:6.2f} {r['zeta_mV']:9.1f} {r['debye_nm']:12.1f} {r['field_V_m']:9.1f} {b:>12} {r['regime']}")
         print(f"  figure: {res['figure']}")
     (out / "physics_summary.json").write_text(json.dumps(summary, indent=2))
-    if args.physics_only or importlib.util.find_spec("epd.run") is None:
+    if args.physics_only:
         return 0
-    from ..run import run_scene  # noqa: PLC0415 - optional until the simulator lands
+    from ..analysis import DepositAnalysis, DumpTrajectory
+    from ..plotting.snapshot import plot_snapshots
+    from ..run import run_scene
 
-    return int(run_scene("default", out / "run", progress=not args.no_progress) or 0)
+    run_dir = out / "run"
+    print(f"\nRunning the default scene (80 particles, 1 s of current) into {run_dir} ...")
+    result = run_scene("default", run_dir, progress=not args.no_progress)
+    analysis = DepositAnalysis(DumpTrajectory(run_dir / "dump.lammpstrj")).run()
+    analysis.write_tables(out / "analysis")
+    final = analysis.final
+
+    def fmt(v, spec):
+        return "n/a" if v is None else format(v, spec)
+
+    print(f"  {result.atom_steps_per_s:.3g} atom-steps/s; after {final['time_s']:.3g} s: "
+          f"{final['deposit_count']} particles in the deposit, band packing density "
+          f"{fmt(final['packing_density'], '.3f') if final['packing_density'] is not None else 'n/a (deposit thinner than its band)'}, "
+          f"psi6 {fmt(final['psi6'], '.3f')}, suspension ahead: {final['state']}")
+    picture = out / "deposit.png"
+    traj = DumpTrajectory(run_dir / "dump.lammpstrj")
+    n = len(traj)
+    plot_snapshots([traj.read(0), traj.read(n // 2), traj.read(n - 1)], picture, titles=["default"] * 3)
+    print(f"  deposit picture: {picture}\n  analysis tables: {out / 'analysis'}")
+    return 0
