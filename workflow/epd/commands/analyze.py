@@ -77,7 +77,7 @@ def register(subparsers) -> None:
         "analyze",
         help="packing density, psi6, clusters, suspension state and t_c of LAMMPS dumps",
         description=__doc__.splitlines()[0],
-        epilog="State criteria, thresholds and definitions: workflow/epd/analysis/README.md",
+        epilog="State criteria, thresholds and definitions: docs/analysis.md",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("dumps", nargs="+", metavar="DUMP", help="LAMMPS text dump(s) with id, type, x y z [radius ...]")
