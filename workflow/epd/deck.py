@@ -879,6 +879,31 @@ def _time_step(model: Model) -> None:
 # initial positions
 
 
+def _gap_beyond_barrier_um(model: Model) -> float:
+    """Smallest surface gap (um) that keeps randomly placed pairs outside the bulk DLVO barrier.
+
+    A pair placed inside the barrier falls straight into the primary minimum; the time step of a
+    scene whose primary minimum is behind a barrier (``_time_step``) is not made for that contact
+    (the run would stop on its first step). Placement therefore starts pairs 25 % beyond the barrier
+    position when the bulk state has a barrier above BARRIER_KT, and the deck header says so.
+    """
+    if not (model.has_tables and "double_layer" in model.names) or model.data["particles"]["positions_um"] is not None:
+        return 0.0
+    d = model.data
+    b = model.bins[model.bulk_bin]
+    a = min(c.radius_m for c in model.classes)
+    land = dlvo.dlvo_landscape(a, a, b.zeta_V, b.zeta_V, b.kappa_per_m,
+                               d["particles"]["hamaker_J"] if "van_der_waals" in model.names else 0.0,
+                               d["suspension"]["eps_r"], d["suspension"]["temperature_K"], d["numerics"]["h_min_nm"] * 1e-9)
+    if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
+        return 0.0
+    gap_um = 1.25 * land.barrier_h_m * 1e6
+    if gap_um > d["numerics"]["min_gap_nm"] * 1e-3:
+        model.dt_notes.append(f"placement: smallest initial gap {gap_um * 1e3:.3g} nm = 1.25 x the bulk barrier position "
+                              f"(numerics.min_gap_nm {d['numerics']['min_gap_nm']:g} nm would start pairs inside it)")
+    return gap_um
+
+
 def _place(model: Model) -> None:
     d = model.data
     dim = model.dim
@@ -886,6 +911,7 @@ def _place(model: Model) -> None:
     radii_um = np.array([c.radius_m * 1e6 for c in model.classes])
     n = d["particles"]["count"]
     gap = d["numerics"]["min_gap_nm"] * 1e-3
+    gap = max(gap, _gap_beyond_barrier_um(model))
     rng = np.random.default_rng(d["numerics"]["seed"])
     if d["particles"]["positions_um"] is not None:
         pos = np.array(d["particles"]["positions_um"], dtype=float)
