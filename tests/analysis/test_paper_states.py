@@ -25,7 +25,7 @@ def test_reference_runs_come_out_as_named(scene):
     assert run_json["status"] == "completed" and run_json["scene_name"] == scene
     a = DepositAnalysis(DumpTrajectory(DATA / scene / "dump.lammpstrj")).run()
     final = a.final
-    assert final["time_s"] == pytest.approx(run_json["simulated_time_s"], rel=1e-6)
+    assert final["time_s"] == pytest.approx(run_json["simulated_time_s"], abs=0.02)  # last dump <= end of run
     assert final["state"] == STATES[scene]
     # every frame after the first 0.4 s is in the named state, not just the last
     assert {f["state"] for f in a.frames if f["time_s"] >= 0.4} == {STATES[scene]}
