@@ -1,0 +1,17 @@
+rule analyze:
+    """Packing, order, clusters, state and t_c of a run's dump (epd analyze)."""
+    input:
+        dump="results/runs/{scene}/dump.lammpstrj",
+        run_json="results/runs/{scene}/run.json",
+    output:
+        json="results/analysis/{scene}/analysis.json",
+    params:
+        folder="results/analysis/{scene}",
+    log:
+        "results/logs/analyze/{scene}.log",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        "{EPD} analyze {input.dump} --run-json {input.run_json} -o {params.folder} > {log} 2>&1"
