@@ -145,3 +145,14 @@ def test_no_overflow_nan_or_warning_over_the_whole_range():
 def test_h_min_must_be_positive():
     with pytest.raises(ValueError, match="h_min"):
         dlvo.vdw_energy(1e-9, A, A, h_min=0.0)
+
+
+def test_sphere_plate_total_is_held_below_h_min_and_consistent():
+    args = (A, PSI, -0.03, 1 / 10e-9)
+    f_min = dlvo.dlvo_force_sphere_plate(0.4e-9, *args)
+    np.testing.assert_allclose(dlvo.dlvo_force_sphere_plate(np.array([-2e-9, 0.0, 0.3e-9]), *args), f_min, rtol=0)
+    h = np.concatenate([np.linspace(-3e-9, 0.39e-9, 10), np.geomspace(0.41e-9, 2e-6, 100)])
+    step = 1e-13
+    num = -(dlvo.dlvo_energy_sphere_plate(h + step, *args) - dlvo.dlvo_energy_sphere_plate(h - step, *args)) / (2 * step)
+    ana = dlvo.dlvo_force_sphere_plate(h, *args)
+    assert np.max(np.abs(num - ana) / np.maximum(np.abs(ana), 1e-6 * np.abs(ana).max())) < 1e-4

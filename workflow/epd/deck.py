@@ -324,27 +324,15 @@ def _pair_functions(model, ti, tj):
     kap = 0.5 * (bi.kappa_per_m + bj.kappa_per_m)
     vdw, edl = "van_der_waals" in names, "double_layer" in names
 
-    # the total DLVO force is held below h_min (energy continued linearly): one kink, at contact + h_min
+    # dlvo_* hold the total force below h_min (energy continued linearly): one kink, at contact + h_min.
+    # An effect that is off enters as a zero Hamaker constant or zero potentials.
+    args = (a1, a2, bi.zeta_V * edl, bj.zeta_V * edl, kap, H * vdw, eps, hmin)
+
     def force(r_um):
-        h = np.maximum(np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2, hmin)
-        f = np.zeros_like(h)
-        if vdw:
-            f = f + dlvo.vdw_force(h, a1, a2, H, hmin)
-        if edl:
-            f = f + dlvo.edl_force(h, a1, a2, bi.zeta_V, bj.zeta_V, kap, eps)
-        return U.force_to_lammps(f)
+        return U.force_to_lammps(dlvo.dlvo_force(np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2, *args))
 
     def energy(r_um):
-        h_true = np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2
-        h = np.maximum(h_true, hmin)
-        e = np.zeros_like(h)
-        if vdw:
-            e = e + dlvo.vdw_energy(h, a1, a2, H, hmin)
-        if edl:
-            e = e + dlvo.edl_energy(h, a1, a2, bi.zeta_V, bj.zeta_V, kap, eps)
-        e = U.energy_to_lammps(e) + U.force_to_lammps(0.0) * 0.0
-        f_hold = force(np.asarray(r_um, dtype=float))  # equals F(h_min) below h_min
-        return e + np.where(h_true < hmin, f_hold * (hmin - h_true) * 1e6, 0.0)
+        return U.energy_to_lammps(dlvo.dlvo_energy(np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2, *args))
 
     return force, energy
 
@@ -544,23 +532,13 @@ def _wall_functions(model, t):
     zw, H = _wall_params(model)
     vdw, edl = "van_der_waals" in names, "double_layer" in names
 
+    args = (a, bb.zeta_V * edl, zw * edl, bb.kappa_per_m, H * vdw, eps, hmin)
+
     def force_N(h):  # noqa: N802
-        hc = np.maximum(h, hmin)
-        f = np.zeros_like(hc)
-        if vdw:
-            f = f + dlvo.vdw_force_sphere_plate(hc, a, H, hmin)
-        if edl:
-            f = f + dlvo.edl_force_sphere_plate(hc, a, bb.zeta_V, zw, bb.kappa_per_m, eps)
-        return f
+        return dlvo.dlvo_force_sphere_plate(h, *args)
 
     def energy_J(h):  # noqa: N802
-        hc = np.maximum(h, hmin)
-        e = np.zeros_like(hc)
-        if vdw:
-            e = e + dlvo.vdw_energy_sphere_plate(hc, a, H, hmin)
-        if edl:
-            e = e + dlvo.edl_energy_sphere_plate(hc, a, bb.zeta_V, zw, bb.kappa_per_m, eps)
-        return e + np.where(h < hmin, force_N(np.full_like(h, hmin)) * (hmin - h), 0.0)
+        return dlvo.dlvo_energy_sphere_plate(h, *args)
 
     def force(y_um):
         return U.force_to_lammps(force_N(np.asarray(y_um, dtype=float) * 1e-6 - a))

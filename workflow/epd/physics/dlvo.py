@@ -173,24 +173,38 @@ def vdw_force_sphere_plate(h, a, hamaker_J=ZRO2_HAMAKER, h_min=H_MIN_DEFAULT):
     return _vdw_force_plate_raw(hc, a, hamaker_J)
 
 
-def edl_energy_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, eps_r=WATER_EPS_R):
+def edl_energy_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, eps_r=WATER_EPS_R, h_hold=0.0):
     """Screened electrostatic energy sphere-plate (J).
 
     V = 4 pi eps0 eps_r a psi_p psi_w exp(-kappa h): the a2 -> infinity limit of the
     sphere-sphere form above, which equals the linear-superposition (weak-overlap)
-    approximation in its low-potential limit. Force held below h = 0.
+    approximation in its low-potential limit. Force held below h_hold (default 0).
     """
     def raw(x):
         return 4.0 * np.pi * EPS0 * eps_r * a * psi_particle_V * psi_wall_V * np.exp(-kappa_per_m * x)
 
-    e, _ = _held_below(h, 0.0, raw, lambda x: kappa_per_m * raw(x))
+    e, _ = _held_below(h, h_hold, raw, lambda x: kappa_per_m * raw(x))
     return e
 
 
-def edl_force_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, eps_r=WATER_EPS_R):
-    """Screened electrostatic force sphere-plate (N): F = kappa V."""
-    hc = np.maximum(np.asarray(h, dtype=float), 0.0)
+def edl_force_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, eps_r=WATER_EPS_R, h_hold=0.0):
+    """Screened electrostatic force sphere-plate (N): F = kappa V; held below h_hold."""
+    hc = np.maximum(np.asarray(h, dtype=float), h_hold)
     return kappa_per_m * 4.0 * np.pi * EPS0 * eps_r * a * psi_particle_V * psi_wall_V * np.exp(-kappa_per_m * hc)
+
+
+def dlvo_energy_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, hamaker_J=ZRO2_HAMAKER,
+                             eps_r=WATER_EPS_R, h_min=H_MIN_DEFAULT):
+    """Total sphere-plate DLVO energy (J); as :func:`dlvo_energy`, the force is held below h_min."""
+    return (vdw_energy_sphere_plate(h, a, hamaker_J, h_min)
+            + edl_energy_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, eps_r, h_hold=h_min))
+
+
+def dlvo_force_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, hamaker_J=ZRO2_HAMAKER,
+                            eps_r=WATER_EPS_R, h_min=H_MIN_DEFAULT):
+    """Total sphere-plate DLVO force (N), held at its h_min value below h_min."""
+    return (vdw_force_sphere_plate(h, a, hamaker_J, h_min)
+            + edl_force_sphere_plate(h, a, psi_particle_V, psi_wall_V, kappa_per_m, eps_r, h_hold=h_min))
 
 
 # --- landscape ---------------------------------------------------------------------------
