@@ -57,6 +57,8 @@ import numpy as np
 from . import __version__
 from . import lammps_units as U
 from .constants import K_B
+from .contract import (CALLBACK_FIX, DATA_FILE, DECK_FILE, DUMP_COLUMNS, DUMP_FILE, DUMP_ID, STATE_COLUMNS,
+                       TABLE_FILE, TABLE_FILE_FAR, WALL_TABLE_FILE, WALL_TABLE_FILE_FAR)
 from .effects import REGISTRY, make_effect
 from .errors import InputError
 from .physics import contact, dlvo, electrochem, mobility
@@ -64,15 +66,7 @@ from .physics.zeta import ZetaCurve
 from .scene import Scene, region_height_um
 from .tables import PairSpec, tabulate_pairs, table_file_text
 
-TABLE_FILE = "dlvo.table"
-TABLE_FILE_FAR = "dlvo_far.table"
-WALL_TABLE_FILE = "electrode.table"
-WALL_TABLE_FILE_FAR = "electrode_far.table"
 MAX_GROUPS = 32  # LAMMPS' limit on groups (all, size classes, electrode groups)
-DATA_FILE = "particles.data"
-DUMP_ID = "epd_dump"
-DUMP_FILE = "dump.lammpstrj"
-CALLBACK_FIX = "epd_callback"
 WELL_RESOLUTION = 0.1  # sqrt(2 D dt) <= this / kappa
 BARRIER_KT = 15.0
 PLACEMENT_TRIES = 20000  # random sequential placement gives up after this many misses for one particle
@@ -150,7 +144,7 @@ class Deck:
         folder.mkdir(parents=True, exist_ok=True)
         for name, text in self.files.items():
             (folder / name).write_text(text)
-        p = folder / "in.lammps"
+        p = folder / DECK_FILE
         p.write_text(self.text())
         return p
 
@@ -1174,7 +1168,7 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
         fx.append("fix planar all enforce2d")
     body.append(_banner("fixes: integrator and domain") + "\n".join(fx))
     # output
-    cols = "id type x y z radius q" + (" d_pH d_zeta_V d_kappa_per_m" if "electrolysis" in names else "")
+    cols = " ".join(DUMP_COLUMNS + (STATE_COLUMNS if "electrolysis" in names else ()))
     out = [f"compute_modify thermo_temp extra/dof {dim}  # the default; read_restart would keep 3 in 2D",
            f"thermo {v('thermo_every', model.every['thermo'], 'steps')}",
            "thermo_style custom step time atoms pe ke",

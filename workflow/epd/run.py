@@ -58,16 +58,11 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .contract import DECK_FILE, DUMP_FILE, DUMP_ID, LOG_FILE, RESTART_DIR, RUN_JSON, SCENE_FILE
 from .callback import CallbackError, Dispatcher, property_atom_names
 from .errors import InputError, SimulationError
 from .lammps_runtime import mpi_environment, new_lammps, venv_lib_dir
 
-RESTART_DIR = "restart"
-DUMP_FILE = "dump.lammpstrj"
-LOG_FILE = "log.lammps"
-RUN_JSON = "run.json"
-SCENE_FILE = "scene.yaml"
-DUMP_ID = "epd_dump"
 CHUNK_ATOM_STEPS = 2e7  # target atom-steps per chunk (about 2 s at 1e7 atom-steps/s)
 
 _RESTART_RE = re.compile(r"restart\.(\d+)\.bin$")
@@ -807,7 +802,7 @@ def resume_folder(folder, **kw) -> RunResult:
     if not scene_file.exists():
         raise InputError("--resume", str(folder), f"a run folder written by `epd run` (with {SCENE_FILE})")
     deck = build_scene_deck(scene_file)
-    deck_in = folder / "in.lammps"
+    deck_in = folder / DECK_FILE
     if deck_in.exists() and deck_in.read_text() != deck.text():
         raise InputError("--resume", str(folder), "a run whose deck the installed epd still generates "
                          "(in.lammps differs from the deck of scene.yaml; start a new run)")
