@@ -125,7 +125,9 @@ def test_handler_exception_becomes_one_simulation_error(tmp_path, capfd):
     meta = json.loads((tmp_path / "r" / "run.json").read_text())
     assert meta["status"] == "failed" and "pH model" in meta["error"]
     # the failure was caught at the end of the first chunk: no restart of the bad chunk
-    assert not (tmp_path / "r" / "restart" / "restart.100.bin").exists()
+    from epd.run import restart_files
+
+    assert not restart_files(tmp_path / "r")
 
 
 def test_property_atom_names():

@@ -64,8 +64,10 @@ def test_failure_keeps_dumps_and_the_last_restart(tmp_path):
         resume_deck(strong, tmp_path / "r", progress=False, comm=None)
     msg = str(err.value)
     assert "rammed into the cathode" in msg
-    assert "restart/restart.200.bin" in msg
-    assert (tmp_path / "r" / "restart" / "restart.200.bin").exists()
+    from epd.run import restart_files
+
+    kept = restart_files(tmp_path / "r")
+    assert [s for s, _ in kept] == [100, 200] and f"restart/{kept[-1][1].name}" in msg
     assert [s for s, _ in dump_frames(tmp_path / "r" / "dump.lammpstrj")][:5] == [0, 50, 100, 150, 200]
 
 
@@ -102,7 +104,9 @@ def test_non_finite_values_are_caught_even_when_lammps_goes_on(tmp_path):
     with pytest.raises(SimulationError, match=r"step 100 .*non-finite values: 1 positions and 1 forces"):
         _run(deck, tmp_path / "r")
     assert (tmp_path / "r" / "restart").exists()
-    assert not (tmp_path / "r" / "restart" / "restart.100.bin").exists(), "bad state must not be saved"
+    from epd.run import restart_files
+
+    assert not restart_files(tmp_path / "r"), "bad state must not be saved"
 
 
 @pytest.mark.lammps

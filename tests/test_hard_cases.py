@@ -59,7 +59,7 @@ def test_time_step_forced_ten_times_over_its_limit_stops_with_the_clear_error(tm
     assert meta["status"] == "failed" and "UNSTABLE TIME STEP" in meta["warnings"][0]
     failed = meta["failed_at_step"]
     kept = restart_files(tmp_path / "r")
-    assert kept and kept[-1][0] < failed and f"restart/restart.{kept[-1][0]}.bin" in msg
+    assert kept and kept[-1][0] < failed and f"restart/{kept[-1][1].name}" in msg
     frames = dump_frames(tmp_path / "r" / "dump.lammpstrj")
     assert len(frames) >= 2 and all(np.isfinite(rows).all() and len(rows) == 20 for _, rows in frames)
 

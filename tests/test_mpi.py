@@ -89,8 +89,10 @@ def test_epd_run_np2_paper_stable_without_noise_matches_serial(tmp_path):
 
     meta = json.loads((tmp_path / "mpi" / "run.json").read_text())
     assert meta["mpi_ranks"] == 2 and meta["steps"] == 1000
-    xs, ts = _restart_positions(tmp_path / "serial" / "restart" / "restart.1000.bin")
-    xm, tm = _restart_positions(tmp_path / "mpi" / "restart" / "restart.1000.bin")
+    from epd.run import restart_files
+
+    xs, ts = _restart_positions(dict(restart_files(tmp_path / "serial"))[1000])
+    xm, tm = _restart_positions(dict(restart_files(tmp_path / "mpi"))[1000])
     rel = np.abs(xs - xm).max() / np.abs(xs).max()
     print(f"paper_stable 2 ranks vs 1: {rel:.2e}")
     assert rel < 1e-6, f"2 ranks vs 1 rank: {rel:.2e} relative"

@@ -9,6 +9,7 @@ import pytest
 from test_run import dump_frames, mini_deck, y_band_handler
 
 from epd.errors import InputError
+from epd.run import restart_files
 
 
 @pytest.mark.lammps
@@ -19,7 +20,7 @@ def test_resume_without_noise_matches_straight_run(tmp_path):
     kw = dict(n=40, push=0.02, handlers=[y_band_handler(2.5e-6)], restart_every=100, dump_every=50)
     straight = run_deck(mini_deck(n_steps=400, **kw), tmp_path / "s", progress=False, comm=None)
     run_deck(mini_deck(n_steps=400, **kw), tmp_path / "r", progress=False, comm=None, steps=200)
-    assert (tmp_path / "r" / "restart" / "restart.200.bin").exists()
+    assert [s for s, _ in restart_files(tmp_path / "r")] == [100, 200]
     resumed = resume_deck(mini_deck(n_steps=400, **kw), tmp_path / "r", progress=False, comm=None)
     assert resumed.first_step == 200 and resumed.last_step == 400
     xs, xr = straight.final["x"], resumed.final["x"]
@@ -36,7 +37,7 @@ def test_resume_without_noise_matches_straight_run(tmp_path):
     assert meta["simulated_time_s"] == pytest.approx(400 * 2e-6, rel=1e-12)
     assert [(s["start_step"], s["end_step"]) for s in meta["segments"]] == [(0, 200), (200, 400)]
     log = (tmp_path / "r" / "log.lammps").read_text()
-    assert log.startswith("LAMMPS") and "read_restart restart/restart.200.bin" in log  # appended
+    assert log.startswith("LAMMPS") and f"read_restart {restart_files(tmp_path / 'r')[1][1]}" in log  # appended
 
 
 @pytest.mark.lammps
@@ -51,11 +52,12 @@ def test_resume_with_noise_keeps_particles_and_clock(tmp_path):
     np.testing.assert_array_equal(res.final["id"], np.arange(1, 41))
     assert res.simulated_time_s == pytest.approx(250 * 2e-6, rel=1e-12)
     frames = dump_frames(tmp_path / "r" / "dump.lammpstrj")
-    assert [s for s, _ in frames] == [0, 100, 200]
+    assert [s for s, _ in frames] == [0, 100, 200, 250], "the last step is always dumped"
     assert all(len(rows) == 40 for _, rows in frames)
     # the final restart is at 250 and a further resume continues up to the deck's n_steps
     res2 = resume_deck(deck, tmp_path / "r", progress=False, comm=None)
     assert (res2.first_step, res2.last_step) == (250, 300)
+    assert [s for s, _ in dump_frames(tmp_path / "r" / "dump.lammpstrj")] == [0, 100, 200, 250, 300]
     with pytest.raises(InputError, match="already reached step 300"):
         resume_deck(deck, tmp_path / "r", progress=False, comm=None)
 
@@ -67,7 +69,7 @@ def test_resume_after_a_crash_drops_the_dump_tail(tmp_path):
 
     deck = mini_deck(n=20, n_steps=300, restart_every=100, dump_every=50)
     run_deck(deck, tmp_path / "r", progress=False, comm=None, steps=200)
-    (tmp_path / "r" / "restart" / "restart.200.bin").unlink()  # as if killed between 100 and 200
+    dict(restart_files(tmp_path / "r"))[200].unlink()  # as if killed between 100 and 200
     resume_deck(deck, tmp_path / "r", progress=False, comm=None)
     frames = dump_frames(tmp_path / "r" / "dump.lammpstrj")
     assert [s for s, _ in frames] == list(range(0, 301, 50))
@@ -98,8 +100,6 @@ def test_cli_resume_of_a_shipped_scene(tmp_path, scene):
     assert meta["simulated_time_s"] == pytest.approx(600 * meta["dt_s"], rel=1e-12)
     assert [(s["start_step"], s["end_step"]) for s in meta["segments"]] == [(0, 300), (300, 600)]
     assert meta["interaction"] and meta["seed"] is not None
-    from epd.run import restart_files
-
     assert [s for s, _ in restart_files(out)] == [300, 600]
 
 

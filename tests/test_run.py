@@ -1,9 +1,10 @@
 """epd.run: a deck runs in chunks, writes its outputs, and chunking does not change the trajectory.
 
-Until the deck side's ``build_deck`` exists these tests use ``mini_deck`` below: a real
-``Deck``-shaped object with a real LAMMPS setup (units micro, 2D, atom_style sphere + charge,
-pair_style table from a small table written here, fix brownian, the callback fix, the dump).
-The other driver tests (test_callback, test_resume, test_failures, test_mpi) import it from here.
+The driver tests use ``mini_deck`` below: a real :class:`epd.deck.Deck` (a subclass that keeps its own
+resume commands) with a real LAMMPS setup (units micro, 2D, atom_style sphere + charge, pair_style table
+from a small table written here, fix brownian, the callback fix, the dump), independent of the scene
+and deck generators. The other driver tests (test_callback, test_resume, test_failures, test_mpi, ...)
+import it from here.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from epd.deck import CallbackSpec, Deck
 
 GAMMA = 7.9  # pg/us = 7.9e-9 kg/s, Stokes drag of a 420 nm sphere in water
 RADIUS = 0.42  # um
@@ -35,25 +38,10 @@ class MiniScene:
 
 
 @dataclass(frozen=True)
-class MiniCallbackSpec:
-    fix_id: str
-    every: int
-    handlers: Sequence[Callable]
+class MiniDeck(Deck):
+    """A real Deck whose resume commands are written by hand (no scene model behind it)."""
 
-
-@dataclass(frozen=True)
-class MiniDeck:
-    scene: MiniScene
-    setup: str
-    files: Mapping[str, str]
-    n_steps: int
-    dt_s: float
-    dump_every: int
-    restart_every: int
-    thermo_every: int
-    callback: MiniCallbackSpec | None
     resume_part: str = ""
-    dt_limit_s: float | None = None
 
     def text(self) -> str:
         return f"{self.setup}\nvariable n_steps equal {self.n_steps}\nrun ${{n_steps}}\n"
@@ -61,13 +49,6 @@ class MiniDeck:
     def resume_setup(self, restart_file: str) -> str:
         return f"read_restart {restart_file}\n{self.resume_part}"
 
-    def write(self, folder) -> Path:
-        folder = Path(folder)
-        folder.mkdir(parents=True, exist_ok=True)
-        for name, text in self.files.items():
-            (folder / name).write_text(text)
-        (folder / "in.lammps").write_text(self.text())
-        return folder / "in.lammps"
 
 
 def soft_table(name: str, strength: float, rc: float, rmin: float = 0.02, rmax: float = 2.0, n: int = 600) -> str:
@@ -157,7 +138,7 @@ set group all diameter {2 * RADIUS} density 5.89
 set group all charge 0.0
 {dynamics}{extra}{dump}{dump_fmt}"""
     resume = f"{dynamics}{extra}{dump}dump_modify epd_dump append yes\n{dump_fmt}"
-    spec = MiniCallbackSpec("epd_callback", callback_every, tuple(handlers)) if callback_every else None
+    spec = CallbackSpec("epd_callback", callback_every, tuple(handlers)) if callback_every else None
     return MiniDeck(
         scene=MiniScene(name=name, numerics={"seed": seed}),
         setup=setup,
@@ -168,8 +149,9 @@ set group all charge 0.0
         restart_every=restart_every,
         thermo_every=thermo_every,
         callback=spec,
+        seed=seed,
         resume_part=resume,
-        dt_limit_s=dt_limit_s,
+        dt_limit_s=math.inf if dt_limit_s is None else dt_limit_s,
     )
 
 
@@ -211,8 +193,11 @@ def test_run_writes_outputs_and_run_json(tmp_path):
     out = tmp_path / "r"
     for name in ("in.lammps", "mini.table", "log.lammps", "dump.lammpstrj", "run.json", "scene.yaml"):
         assert (out / name).exists(), name
-    assert sorted(p.name for p in (out / "restart").iterdir()) == ["restart.200.bin", "restart.400.bin"]
     meta = json.loads((out / "run.json").read_text())
+    rid = meta["run_id"]
+    assert sorted(p.name for p in (out / "restart").iterdir()) == [f"restart.200.{rid}.bin", f"restart.400.{rid}.bin"]
+    assert set(meta["restarts"]) == {f"restart.200.{rid}.bin", f"restart.400.{rid}.bin"}
+    assert meta["restarts"][f"restart.400.{rid}.bin"]["bytes"] == (out / "restart" / f"restart.400.{rid}.bin").stat().st_size
     for key in ("lammps_units", "dimension", "dt_s", "seed", "steps", "simulated_time_s", "wall_time_s",
                 "atom_steps_per_s", "scene_name", "scene_sha256", "scene", "epd_version", "lammps_version",
                 "interaction"):
@@ -251,9 +236,12 @@ def test_chunking_does_not_change_the_trajectory(tmp_path):
 def test_chunk_ends():
     from epd.run import chunk_ends
 
-    assert chunk_ends(0, 1000, 300, 250) == [250, 300, 500, 600, 750, 900, 1000]
-    assert chunk_ends(300, 700, 300, 1000) == [600, 700]
-    assert chunk_ends(0, 5, 0, 0) == [5]
+    assert list(chunk_ends(0, 1000, 300, 250)) == [250, 300, 500, 600, 750, 900, 1000]
+    assert list(chunk_ends(300, 700, 300, 1000)) == [600, 700]
+    assert list(chunk_ends(0, 5, 0, 0)) == [5]
+    # lazy: the ends of a huge run are not built up front
+    ends = chunk_ends(0, 10**19, 10**6, 10**5)
+    assert [next(ends) for _ in range(3)] == [10**5, 2 * 10**5, 3 * 10**5]
 
 
 def test_truncate_dump(tmp_path):

@@ -55,12 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import SimulationError
-
-try:  # the deck side owns SI <-> LAMMPS conversion (docs/deck_run_interface.md "Units")
-    from .lammps_units import length_from_lammps as _length_from_lammps
-except ImportError:  # pragma: no cover - until epd.lammps_units lands: units micro, length in um
-    def _length_from_lammps(value):
-        return np.asarray(value) * 1e-6
+from .lammps_units import length_from_lammps as _length_from_lammps  # the one place of SI <-> LAMMPS units
 
 
 @dataclass

@@ -25,3 +25,14 @@ CALLBACK_FIX = "epd_callback"
 
 DUMP_COLUMNS = ("id", "type", "x", "y", "z", "radius", "q")
 STATE_COLUMNS = ("d_pH", "d_zeta_V", "d_kappa_per_m")  # per-atom state in SI (fix property/atom names)
+
+# run folder bookkeeping (epd.run.folder): the lock held for a whole run, the space kept in reserve so
+# run.json can still be written when the disk fills, and the restart names of a run
+LOCK_FILE = ".epd.lock"
+RESERVE_FILE = ".epd.reserve"
+RUN_FILES = (DECK_FILE, SCENE_FILE, LOG_FILE, DUMP_FILE, RUN_JSON)  # written by every run besides the deck's files
+
+
+def restart_name(step: int, run_id: str) -> str:
+    """``restart.<step>.<run id>.bin``: the step comes first (decks read it from the name)."""
+    return f"restart.{int(step)}.{run_id}.bin"

@@ -1,0 +1,672 @@
+"""The chunk driver: a deck runs in ``run C`` chunks, checked after each, with restarts, signals and run.json.
+
+A run is :func:`execute`: prepare the folder on rank 0 (ownership, lock; epd.run.folder), start LAMMPS
+with the deck's setup (file names resolved to absolute paths), run the chunks, record (epd.run.record).
+
+Chunk ends fall on multiples of ``deck.restart_every`` and of a chunk length of about 2e7 atom-steps (at
+most MAX_CHUNK_STEPS; deterministic, and chunking does not change the trajectory, see epd.callback
+"Chunk boundaries"); they are generated one at a time (memory does not depend on the step count).
+After every chunk the driver checks that no atom was lost and that positions and forces are finite,
+and that the disk has room for the next chunk; it writes ``restart/restart.<step>.<run id>.bin`` when
+due and at the end, and a last dump frame at the final step when the dump interval skips it.
+
+Signals: SIGINT and SIGTERM only set a flag (nothing is raised inside LAMMPS or the ctypes callback);
+at the next chunk end all ranks agree on it, the driver writes a restart and a dump frame of that
+step, run.json says ``interrupted`` with the step, and :class:`epd.errors.RunInterrupted` carries the
+signal (``epd run`` exits 128 + signal: 130 / 143). ``--resume`` continues exactly from there.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import signal
+import sys
+import threading
+import time
+import uuid
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..callback import CallbackError, Dispatcher, property_atom_names
+from ..contract import DUMP_FILE, DUMP_ID, LOG_FILE, RESTART_DIR, RUN_JSON, SCENE_FILE, restart_name
+from ..errors import InputError, RunInterrupted, SimulationError, UserError, one_line, short
+from ..lammps_runtime import new_lammps
+from . import record as rec
+from .diagnosis import INSTABILITY, diagnose, lammps_message
+from .folder import (MIN_FREE_BYTES, RunFolder, free_bytes, is_disk_full, lammps_path, resolve_paths,
+                     sha256_file, truncate_dump)
+from .mpi import world_comm
+
+CHUNK_ATOM_STEPS = 2e7  # target atom-steps per chunk (about 2 s at 1e7 atom-steps/s)
+MAX_CHUNK_STEPS = 100_000  # so that a stop request waits at most a few seconds even for tiny scenes
+MAX_STEPS = 10**10  # upper bound of --steps and of a deck's step count
+_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+@dataclass
+class RunResult:
+    """What a finished run (or run segment) did. ``final`` holds tag-sorted arrays of the end state."""
+
+    folder: Path
+    first_step: int
+    last_step: int
+    natoms: int
+    wall_time_s: float
+    atom_steps_per_s: float
+    simulated_time_s: float
+    restart: Path | None
+    callback: dict | None = None
+    final: dict = field(default_factory=dict)
+    run_id: str = ""
+
+    @property
+    def steps_run(self) -> int:
+        return self.last_step - self.first_step
+
+
+def chunk_ends(start: int, stop: int, restart_every: int, chunk: int) -> Iterator[int]:
+    """Steps at which chunks end, lazily: multiples of ``chunk`` and of ``restart_every`` in (start, stop], and stop."""
+    s = start
+    while s < stop:
+        nxt = stop
+        for every in (restart_every, chunk):
+            if every and every > 0:
+                nxt = min(nxt, (s // every + 1) * every)
+        s = nxt
+        yield s
+
+
+def check_steps(value, option: str = "--steps") -> int:
+    """A step count from the user: an integer in 1..MAX_STEPS."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 1 <= int(value) <= MAX_STEPS:
+        raise InputError(option, value, f"a whole number of steps from 1 to {MAX_STEPS:.0e}")
+    return int(value)
+
+
+class _StopFlag:
+    """SIGINT/SIGTERM handler that records the first signal and returns (never raises)."""
+
+    def __init__(self):
+        self.signum = 0
+        self._old: dict = {}
+
+    def __call__(self, signum, frame):  # noqa: ARG002
+        if not self.signum:
+            self.signum = int(signum)
+
+    def install(self) -> None:
+        if threading.current_thread() is not threading.main_thread():
+            return  # signals reach only the main thread; a run in a thread stops with its caller
+        for s in _SIGNALS:
+            self._old[s] = signal.signal(s, self)
+
+    def restore(self) -> None:
+        for s, old in self._old.items():
+            with contextlib.suppress(Exception):
+                signal.signal(s, old)
+        self._old.clear()
+
+
+class _Driver:
+    def __init__(self, deck, folder: RunFolder, *, comm, progress, chunk_steps, ghost_sync, resume):
+        self.deck = deck
+        self.run_folder = folder
+        self.folder = folder.path
+        self.comm = comm
+        self.rank = comm.Get_rank() if comm is not None else 0
+        self.nranks = comm.Get_size() if comm is not None else 1
+        self.progress = progress and self.rank == 0
+        self.chunk_steps = chunk_steps
+        self.ghost_sync = ghost_sync
+        self.resume = resume
+        self.name = str(deck.scene.name)
+        self.dt_s = float(deck.dt_s)
+        self.run_id = ""
+        self.lmp = None
+        self.dispatcher: Dispatcher | None = None
+        self.last_restart: tuple[int, Path] | None = None
+        self.step = 0
+        self.first_step = 0
+        self.natoms = 0
+        self.has_dump = False
+        self.data: dict = {}  # run.json (rank 0)
+        self.stop = _StopFlag()
+        self._initial = None
+        self._good = None
+        self._good_step = 0
+        self._restart_bytes = 0
+        self._dump_bytes_per_chunk = 0
+        self.fail_step: int | None = None
+
+    # collectives that degrade to no-ops in serial
+    def barrier(self):
+        if self.comm is not None:
+            self.comm.Barrier()
+
+    def allsum(self, v):
+        return self.comm.allreduce(v) if self.comm is not None else v
+
+    def allmax(self, v):
+        if self.comm is None:
+            return v
+        from mpi4py import MPI
+
+        return self.comm.allreduce(v, op=MPI.MAX)
+
+    def bcast(self, v):
+        return self.comm.bcast(v, root=0) if self.comm is not None else v
+
+    # -- messages ---------------------------------------------------------------------------
+
+    def error(self, step: int, what: str, cause: str) -> SimulationError:
+        self.fail_step = step
+        kept = f"{RESTART_DIR}/{self.last_restart[1].name}" if self.last_restart is not None else "no restart"
+        return SimulationError(
+            f"scene {self.name!r}, step {step} (t = {step * self.dt_s:.6g} s): {what}; "
+            f"likely cause: {cause} [kept: dumps and {kept} in {self.folder}]"
+        )
+
+    def disk_error(self, step: int, what: str) -> SimulationError:
+        return self.error(step, what, f"the disk of {self.folder} is full or not writable: free space, then "
+                                      f"`epd run --resume {self.folder}` continues from the last restart")
+
+    # -- state ------------------------------------------------------------------------------
+
+    def local_state(self):
+        lmp = self.lmp
+        n = int(lmp.extract_global("nlocal"))
+        tag = np.array(lmp.numpy.extract_atom("id", nelem=n), dtype=np.int64)
+        x = np.array(lmp.numpy.extract_atom("x", nelem=n, dim=3), dtype=float).reshape(n, 3)
+        r = np.array(lmp.numpy.extract_atom("radius", nelem=n), dtype=float)
+        f = np.array(lmp.numpy.extract_atom("f", nelem=n, dim=3), dtype=float).reshape(n, 3)
+        return tag, x, r, f
+
+    def gathered_state(self, extra=("type", "q")) -> dict:
+        """Tag-sorted global arrays of id, x, radius (+ type, q), on every rank."""
+        tag, x, r, _ = self.local_state()
+        n = len(tag)
+        cols = {"id": tag, "x": x, "radius": r}
+        for name in extra:
+            if name == "q" and int(self.lmp.extract_setting("q_flag")) != 1:
+                continue
+            cols[name] = np.array(self.lmp.numpy.extract_atom(name, nelem=n))
+        if self.comm is not None:
+            cols = {k: np.concatenate(self.comm.allgather(v)) for k, v in cols.items()}
+        order = np.argsort(cols["id"], kind="stable")
+        return {k: v[order] for k, v in cols.items()}
+
+    def check(self, step: int) -> None:
+        """After a chunk: no lost atoms, finite positions and forces, no handler exception."""
+        if self.dispatcher is not None:
+            try:
+                self.dispatcher.raise_if_failed()
+            except CallbackError as exc:
+                self.fail_step = exc.step
+                raise SimulationError(
+                    f"scene {self.name!r}, step {exc.step}: {exc} [kept: dumps and restarts in {self.folder}]"
+                ) from exc.original
+        lmp = self.lmp
+        n = int(lmp.extract_global("nlocal"))
+        x = lmp.numpy.extract_atom("x", nelem=n, dim=3)
+        f = lmp.numpy.extract_atom("f", nelem=n, dim=3)
+        bad_x = int(n - np.isfinite(x).all(axis=1).sum()) if n else 0
+        bad_f = int(n - np.isfinite(f).all(axis=1).sum()) if n else 0
+        total, bad_x, bad_f = self.allsum(n), self.allsum(bad_x), self.allsum(bad_f)
+        if total != self.natoms:
+            what = f"lost atoms: {self.natoms - total} of {self.natoms} left the box"
+            raise self.error(step, what, self.diagnose())
+        if bad_x or bad_f:
+            what = f"non-finite values: {bad_x} positions and {bad_f} forces are NaN or inf"
+            raise self.error(step, what, self.diagnose())
+
+    def remember_good(self, step: int) -> None:
+        self._good = self.local_state()
+        self._good_step = step
+
+    def _gather(self, state):
+        if state is None or self.comm is None:
+            return state
+        return tuple(np.concatenate(self.comm.allgather(a)) for a in state)
+
+    def diagnose(self, message: str = "") -> str:
+        try:
+            good, initial = self._gather(self._good), self._gather(self._initial)
+            now = self._gather(self.local_state())
+            box = self.box()
+        except Exception:  # noqa: BLE001 - diagnosis must not hide the failure
+            good = initial = now = box = None
+        return diagnose(dt_s=self.dt_s, limit_s=float(self.deck.dt_limit_s), good=good, initial=initial,
+                        now=now, box=box, first_chunk=self._good_step == self.first_step, message=message)
+
+    def box(self):
+        boxlo, boxhi, _xy, _yz, _xz, periodicity, _ = self.lmp.extract_box()
+        return np.array(boxlo), np.array(boxhi), np.array(periodicity, bool)
+
+    # -- LAMMPS -----------------------------------------------------------------------------
+
+    def resolved(self, text: str) -> str:
+        return resolve_paths(text, self.folder, [*self.deck.files, DUMP_FILE])
+
+    def start_lammps(self, restart: tuple[int, Path] | None) -> None:
+        log = self.folder / LOG_FILE
+        if restart is None:
+            self.lmp = new_lammps(log=log, comm=self.comm)
+            setup = self.deck.setup
+        else:
+            self.lmp = new_lammps(log=None, comm=self.comm)
+            self.lmp.command(f"log {lammps_path(log)} append")
+            setup = self.deck.resume_setup(lammps_path(restart[1]))
+        try:
+            self.lmp.commands_string(self.resolved(setup))
+        except Exception as exc:  # noqa: BLE001 - LAMMPS errors come as Exception
+            what = "resuming" if restart is not None else "setting up"
+            raise SimulationError(
+                f"scene {self.name!r}: LAMMPS refused the deck while {what}: {lammps_message(exc)}"
+            ) from None
+        self.has_dump = bool(self.lmp.has_id("dump", DUMP_ID))
+        if restart is not None and self.has_dump:
+            # the frame at the restart step is already in the dump
+            self.lmp.command(f"dump_modify {DUMP_ID} delay {restart[0] + 1}")
+        spec = self.deck.callback
+        if spec is not None:
+            self.dispatcher = Dispatcher(self.lmp, spec.fix_id, spec.handlers, self.dt_s, comm=self.comm,
+                                         prop_names=property_atom_names(setup), ghost_sync=self.ghost_sync)
+            self.dispatcher.install()
+        self.natoms = int(self.lmp.get_natoms())
+        self.step = self.first_step = int(self.lmp.extract_global("ntimestep"))
+        self._initial = self.local_state()
+        self.remember_good(self.step)
+
+    def chunk_length(self) -> int:
+        if self.chunk_steps:
+            return int(self.chunk_steps)
+        c = min(MAX_CHUNK_STEPS, max(1, int(CHUNK_ATOM_STEPS / max(self.natoms, 1))))
+        every = self.deck.callback.every if self.deck.callback is not None else 1
+        return max(every, (c // every) * every)
+
+    def lammps_run(self, n: int, post: str) -> None:
+        try:
+            self.lmp.command(f"run {n} post {post}")
+        except Exception as exc:  # noqa: BLE001 - LAMMPS errors come as Exception
+            step = int(self.lmp.extract_global("ntimestep"))
+            msg = lammps_message(exc)
+            if type(exc).__name__ == "MPIAbortException":
+                print(f"epd run: error: scene {self.name!r}, step {step}: LAMMPS: {one_line(msg)}", file=sys.stderr)
+                self.comm.Abort(1)
+            if any(k in msg.lower() for k in INSTABILITY):
+                raise self.error(step, f"LAMMPS: {msg}", self.diagnose(msg)) from None
+            if self.rank == 0 and free_bytes(self.folder) < MIN_FREE_BYTES:
+                raise self.disk_error(step, f"LAMMPS: {msg}") from None
+            raise self.error(step, f"LAMMPS: {msg}", "see log.lammps") from None
+
+    def write_restart(self, step: int) -> None:
+        path = self.folder / RESTART_DIR / restart_name(step, self.run_id)
+        try:
+            self.lmp.command(f"write_restart {lammps_path(path)}")
+        except Exception as exc:  # noqa: BLE001
+            raise self.disk_error(step, f"writing {RESTART_DIR}/{path.name} failed: {lammps_message(exc)}") from None
+        self.barrier()
+        bad = None
+        if self.rank == 0:
+            # LAMMPS does not notice a write cut short by a full disk: a filesystem with no room left
+            # after the write may hold a truncated file, which must never be recorded as good
+            if free_bytes(self.folder) < 64 * 1024:
+                with contextlib.suppress(OSError):
+                    path.unlink()
+                bad = f"writing {RESTART_DIR}/{path.name} filled the disk (file removed)"
+            else:
+                size = path.stat().st_size
+                self._restart_bytes = size
+                self.data.setdefault("restarts", {})[path.name] = {
+                    "step": step, "bytes": size, "sha256": sha256_file(path)}
+        bad = self.bcast(bad)
+        if bad:
+            raise self.disk_error(step, bad)
+        self.last_restart = (step, path)
+
+    def check_space(self, step: int) -> None:
+        """Refuse to start a chunk the disk cannot hold (LAMMPS would write truncated dumps silently)."""
+        short_of = None
+        if self.rank == 0:
+            need = MIN_FREE_BYTES + 2 * (self._restart_bytes + self._dump_bytes_per_chunk)
+            free = free_bytes(self.folder)
+            if free < need:
+                short_of = f"only {free / 1e6:.3g} MB free, the next chunk needs about {need / 1e6:.3g} MB"
+        short_of = self.bcast(short_of)
+        if short_of:
+            raise self.disk_error(step, f"disk nearly full: {short_of}")
+
+    def write_last_frame(self, step: int) -> bool:
+        """A dump frame at ``step`` when the dump interval skips it (the run's last or interrupted step)."""
+        every = int(self.deck.dump_every)
+        if not self.has_dump or every <= 0 or step % every == 0:
+            return False
+        self.lmp.command(f"dump_modify {DUMP_ID} every 1")
+        self.lammps_run(0, "no")
+        self.lmp.command(f"dump_modify {DUMP_ID} every {every}")
+        return True
+
+    def save_json(self, **kw) -> None:
+        if self.rank == 0:
+            self.data.update(kw)
+            rec.write_json(self.folder / RUN_JSON, self.data, on_full=self.run_folder.release_reserve)
+
+    # -- the run ----------------------------------------------------------------------------
+
+    def run_steps(self, stop: int) -> RunResult:
+        lmp = self.lmp
+        start = self.step
+        restart_every = int(self.deck.restart_every or 0)
+        bar = _progress_bar(self.progress, stop - start, self.name)
+        dump = self.folder / DUMP_FILE
+        t0 = time.perf_counter()
+        self.stop.install()
+        try:
+            # a zero-length first chunk computes the initial forces (checked, and kept for diagnosis)
+            self.lammps_run(0, "no")
+            self.check(start)
+            if self.dispatcher is not None:
+                self.dispatcher.rewind(start)  # the next run recomputes step `start` as a straight run has it
+            self.remember_good(start)
+            for end in chunk_ends(start, stop, restart_every, self.chunk_length()):
+                self.check_space(self.step)
+                n = end - self.step
+                size0 = dump.stat().st_size if self.rank == 0 and dump.exists() else 0
+                self.lammps_run(n, "yes" if end == stop else "no")
+                if self.rank == 0 and dump.exists():
+                    self._dump_bytes_per_chunk = max(self._dump_bytes_per_chunk, dump.stat().st_size - size0)
+                self.step = end
+                self.check(end)
+                signum = self.allmax(self.stop.signum)
+                restart_due = end == stop or bool(restart_every and end % restart_every == 0) or bool(signum)
+                rewound = self.dispatcher.rewind(end) if self.dispatcher is not None else False
+                if restart_due:
+                    self.write_restart(end)
+                if end == stop or signum:
+                    framed = self.write_last_frame(end)
+                    if rewound and not framed:
+                        # leave the instance as the continuous run has it (post-handler state)
+                        self.dispatcher.dispatch(end, int(lmp.extract_global("nlocal")))
+                    self.check(end)
+                self.remember_good(end)
+                if bar is not None:
+                    bar.update(n)
+                    bar.set_postfix_str(f"t = {end * self.dt_s:.4g} s", refresh=True)
+                if restart_due:
+                    self.save_json(steps=end, simulated_time_s=end * self.dt_s,
+                                   last_restart=f"{RESTART_DIR}/{self.last_restart[1].name}")
+                if signum:
+                    name = signal.Signals(signum).name
+                    raise RunInterrupted(
+                        f"scene {self.name!r}: interrupted by {name} at step {end} (t = {end * self.dt_s:.6g} s); "
+                        f"restart and dump frame written; continue with `epd run --resume {self.folder}`",
+                        signum, end)
+        finally:
+            self.stop.restore()
+            if bar is not None:
+                bar.close()
+        wall = time.perf_counter() - t0
+        steps_run = stop - start
+        return RunResult(
+            folder=self.folder, first_step=start, last_step=stop, natoms=self.natoms, wall_time_s=wall,
+            atom_steps_per_s=self.natoms * steps_run / wall if wall > 0 else math.inf,
+            simulated_time_s=stop * self.dt_s,
+            restart=self.last_restart[1] if self.last_restart else None,
+            callback=self.dispatcher.stats.as_dict() if self.dispatcher is not None else None,
+            final=self.gathered_state(), run_id=self.run_id)
+
+    def close(self):
+        if self.lmp is not None:
+            with contextlib.suppress(Exception):
+                self.lmp.close()
+            self.lmp = None
+
+
+def _progress_bar(enabled: bool, total: int, name: str):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="step", unit_scale=True, file=sys.stderr, desc=name, dynamic_ncols=True,
+                mininterval=0.5)
+
+
+# -- run.json -----------------------------------------------------------------------------------
+
+
+def _base_json(driver: _Driver, old: dict) -> dict:
+    deck = driver.deck
+    scene = deck.scene
+    return {
+        "status": "running",
+        "run_id": driver.run_id,
+        "lammps_units": "micro",
+        "dimension": int(driver.lmp.extract_setting("dimension")),
+        "dt_s": driver.dt_s,
+        "seed": deck.seed,
+        "steps": driver.step,
+        "n_steps": int(deck.n_steps),
+        "simulated_time_s": driver.step * driver.dt_s,
+        "wall_time_s": 0.0,
+        "atom_steps_per_s": None,
+        "natoms": driver.natoms,
+        "scene_name": driver.name,
+        "scene_sha256": scene.sha256,
+        "scene": scene.to_dict(),
+        **rec.versions(),
+        "lammps_version": str(driver.lmp.version()),
+        "interaction": dict(deck.interaction) or None,
+        "dump_every": int(deck.dump_every),
+        "restart_every": int(deck.restart_every),
+        "thermo_every": int(deck.thermo_every),
+        "callback_every": deck.callback.every if deck.callback is not None else None,
+        "mpi_ranks": driver.nranks,
+        "dt_limit_s": rec.finite_or_none(deck.dt_limit_s),
+        "warnings": list(deck.warnings),
+        "table_report": dict(deck.table_report),
+        "files": sorted(deck.files),
+        "segments": list(old.get("segments", [])),
+        "restarts": dict(old.get("restarts", {})),
+        "last_restart": old.get("last_restart"),
+        "lammps_warnings": old.get("lammps_warnings") or {"count": 0, "messages": []},
+        "error": None,
+    }
+
+
+def _finish_json(driver: _Driver, seg: dict, result: RunResult | None, status: str, error: str | None,
+                 log_offset: int, signum: int = 0) -> None:
+    data = driver.data
+    warns = rec.lammps_warnings(driver.folder / LOG_FILE, log_offset)
+    data["lammps_warnings"] = rec.merge_warnings(data.get("lammps_warnings"), warns)
+    seg.update(end_step=driver.step if result is None else result.last_step, status=status,
+               wall_time_s=result.wall_time_s if result is not None else time.perf_counter() - seg.pop("_t0"),
+               lammps_warnings=sum(warns.values()))
+    seg.pop("_t0", None)
+    if result is not None:
+        seg["atom_steps_per_s"] = result.atom_steps_per_s
+        seg["callback"] = result.callback
+    data["segments"].append(seg)
+    done = [s for s in data["segments"] if s.get("status") in ("completed", "interrupted")]
+    wall = sum(s["wall_time_s"] for s in done)
+    atom_steps = sum(driver.natoms * (s["end_step"] - s["start_step"]) for s in done)
+    step = driver.last_restart[0] if driver.last_restart and status != "completed" else driver.step
+    data.update(
+        status=status, steps=step, simulated_time_s=step * driver.dt_s, wall_time_s=wall,
+        atom_steps_per_s=atom_steps / wall if wall > 0 else None,
+        last_restart=f"{RESTART_DIR}/{driver.last_restart[1].name}" if driver.last_restart else None,
+        error=error, failed_at_step=driver.fail_step if status == "failed" else None,
+        interrupted_at_step=driver.step if status == "interrupted" else None,
+        signal=signal.Signals(signum).name if signum else None,
+    )
+    driver.save_json()
+
+
+# -- a run --------------------------------------------------------------------------------------
+
+
+def _verified_restart(folder: RunFolder, record: dict) -> tuple[int, Path]:
+    """The latest restart of the run recorded in run.json whose size and sha256 match the record."""
+    where = short(str(folder.path))
+    run_id = record.get("run_id")
+    if not run_id:
+        raise UserError(f"--resume {where}: run.json has no run id (a run of an older epd): start a new run")
+    recorded = sorted(((int(v["step"]), name, v) for name, v in (record.get("restarts") or {}).items()
+                       if isinstance(v, dict) and name == restart_name(v.get("step", -1), run_id)), reverse=True)
+    present = [(s, n, v) for s, n, v in recorded if (folder.restart_dir / n).is_file()]
+    if not present:
+        raise InputError("--resume", str(folder.path), f"a run folder with restart files of run {run_id} in "
+                         f"{RESTART_DIR}/ (none is left)")
+    step, name, v = present[0]
+    path = folder.restart_dir / name
+    earlier = f"; remove it to resume from step {present[1][0]}" if len(present) > 1 else ""
+    size = path.stat().st_size
+    if size != int(v["bytes"]):
+        raise UserError(f"--resume {where}: {RESTART_DIR}/{name} is corrupted ({size} bytes, {v['bytes']} when "
+                        f"written){earlier}")
+    if sha256_file(path) != v["sha256"]:
+        raise UserError(f"--resume {where}: {RESTART_DIR}/{name} is corrupted (its sha256 differs from the one "
+                        f"recorded when it was written){earlier}")
+    return step, path
+
+
+def _prepare(deck, folder: RunFolder, *, steps, resume: bool, overwrite: bool):
+    """Rank 0: validate, lock and claim the folder; returns (run_id, restart, stop, old record, note)."""
+    if steps is not None:
+        steps = check_steps(steps)
+    n_steps = int(deck.n_steps)
+    if n_steps > MAX_STEPS:
+        raise InputError("process.duration_s", f"{n_steps} steps", f"at most {MAX_STEPS:.0e} steps of dt")
+    if resume:
+        if not (folder.path / RUN_JSON).is_file():
+            raise InputError("--resume", str(folder.path), f"a run folder written by `epd run` (with {RUN_JSON} "
+                             f"and restart files in {RESTART_DIR}/)")
+        folder.create()
+        folder.lock()
+        old = rec.read_json(folder.path / RUN_JSON)
+        restart = _verified_restart(folder, old)
+        stop = n_steps if steps is None else restart[0] + steps
+        if stop <= restart[0]:
+            raise InputError("--steps", steps, f"the run already reached step {restart[0]} of {n_steps}; "
+                             "pass --steps N to continue N more steps")
+        return old["run_id"], restart, stop, old, None
+    folder.create()
+    folder.lock()
+    note = folder.claim_new(overwrite, rec.read_json)
+    return uuid.uuid4().hex[:12], None, (n_steps if steps is None else steps), {}, note
+
+
+def _share(driver: _Driver, fn):
+    """Run ``fn`` on rank 0 and give its result (or its user-facing error) to every rank."""
+    out = err = None
+    if driver.rank == 0:
+        try:
+            out = fn()
+        except Exception as exc:  # noqa: BLE001 - every rank must leave with the error
+            err = exc
+    msg = driver.bcast(None if err is None else str(err))
+    if err is not None:
+        raise err
+    if msg is not None:
+        raise UserError(msg)
+    return driver.bcast(out)
+
+
+def execute(deck, folder, *, steps, progress, comm, chunk_steps, ghost_sync, resume, overwrite=False) -> RunResult:
+    if comm == "auto":
+        comm = world_comm()
+    rf = RunFolder(folder, option="--resume" if resume else "-o")
+    driver = _Driver(deck, rf, comm=comm, progress=progress, chunk_steps=chunk_steps, ghost_sync=ghost_sync,
+                     resume=resume)
+    try:
+        prepared = _share(driver, lambda: _prepare(deck, rf, steps=steps, resume=resume, overwrite=overwrite))
+        run_id, restart, stop, old, note = prepared
+        if note and driver.rank == 0:
+            print(f"epd run: {note}", file=sys.stderr)
+        driver.run_id = run_id
+        return _run(driver, restart, stop, old)
+    finally:
+        driver.close()
+        if driver.rank == 0:
+            rf.release_reserve()
+            rf.unlock()
+
+
+def _run(driver: _Driver, restart, stop: int, old: dict) -> RunResult:
+    deck, folder = driver.deck, driver.folder
+    log_offset = 0
+    try:
+        if driver.rank == 0:
+            (folder / RESTART_DIR).mkdir(exist_ok=True)
+            driver.run_folder.make_reserve()
+            if restart is None:
+                deck.write(folder)
+                _write_scene_yaml(deck.scene, folder / SCENE_FILE)
+            else:
+                truncate_dump(folder / DUMP_FILE, restart[0])
+                with contextlib.suppress(OSError):
+                    log_offset = (folder / LOG_FILE).stat().st_size
+    except OSError as exc:
+        raise SimulationError(f"scene {driver.name!r}: cannot write the run folder {folder}: "
+                              f"{exc.strerror or exc}") from None
+    driver.barrier()
+    driver.last_restart = restart
+    driver.start_lammps(restart)
+    limit = rec.finite_or_none(deck.dt_limit_s)
+    seg: dict = {}
+    if driver.rank == 0:
+        if limit is not None and driver.dt_s > limit and "UNSTABLE TIME STEP" not in " ".join(deck.warnings):
+            print(f"epd run: warning: scene {driver.name!r}: dt = {driver.dt_s:.3g} s is above the stability "
+                  f"limit {limit:.3g} s of the stiffest interaction (forced through); watch for a failure",
+                  file=sys.stderr)
+        for w in deck.warnings:
+            print(f"epd run: warning: scene {driver.name!r}: {w}", file=sys.stderr)
+        driver.data = _base_json(driver, old)
+        seg = {"start_step": driver.step, "end_step": None, "mpi_ranks": driver.nranks,
+               "resumed_from": f"{RESTART_DIR}/{restart[1].name}" if restart else None, "_t0": time.perf_counter()}
+        driver.data["segments"].append({k: v for k, v in seg.items() if k != "_t0"} | {"status": "running"})
+        driver.save_json()
+        driver.data["segments"].pop()
+    result = None
+    status, error, signum = "failed", None, 0
+    try:
+        result = driver.run_steps(stop)
+        status = "completed"
+        return result
+    except RunInterrupted as exc:
+        status, signum = "interrupted", exc.signum
+        raise
+    except SimulationError as exc:
+        error = str(exc)
+        raise
+    except OSError as exc:
+        err = driver.disk_error(driver.step, f"writing the run folder failed: {exc.strerror or exc}") \
+            if is_disk_full(exc) or isinstance(exc, PermissionError) else None
+        error = str(err or exc)
+        if err is not None:
+            raise err from None
+        raise
+    except KeyboardInterrupt:
+        status, error = "interrupted", "KeyboardInterrupt outside the signal handler"
+        raise
+    except Exception as exc:
+        error = one_line(f"{type(exc).__name__}: {exc}")
+        raise
+    finally:
+        if driver.rank == 0 and driver.data:
+            with contextlib.suppress(OSError):  # nothing more to do when not even run.json can be written
+                _finish_json(driver, seg, result, status, error, log_offset, signum)
+        if driver.rank == 0 and result is not None:
+            n = driver.data["lammps_warnings"]["count"]
+            if n:
+                print(f"epd run: {n} LAMMPS warning(s) in log.lammps, summarised in run.json lammps_warnings",
+                      file=sys.stderr)
+
+
+def _write_scene_yaml(scene, path: Path) -> None:
+    import yaml
+
+    path.write_text(yaml.safe_dump(scene.to_dict(), sort_keys=False))

@@ -1,0 +1,104 @@
+"""MPI plumbing of a run: which launcher started us, the communicator to join, and ``--np`` re-launches.
+
+``mpirun`` and the MPI library of the ``mpich`` wheel live in the venv; a native program only finds
+``libmpi`` through ``LD_LIBRARY_PATH`` set before it starts. Launch with::
+
+    LD_LIBRARY_PATH=$PWD/.venv/lib .venv/bin/mpirun -np 2 .venv/bin/epd run SCENE -o DIR
+
+or let epd do it: ``epd run SCENE -o DIR --np 2`` re-launches itself that way (:func:`mpirun_command`).
+
+Launchers are recognised by what they put in the environment (:func:`detect_launch`): Hydra/PMI
+(``PMI_SIZE``/``PMI_RANK``, also srun --mpi=pmi2), Open MPI (``OMPI_COMM_WORLD_SIZE``/``_RANK``) and
+srun (``SLURM_STEP_NUM_TASKS`` or ``SLURM_NTASKS`` with ``SLURM_PROCID``, only inside a job step:
+``SLURM_STEP_ID`` set; a batch script alone is one process). With several tasks every one joins
+``MPI.COMM_WORLD`` (mpi4py, imported before LAMMPS) and they run one simulation together. When the
+process cannot join the launcher's MPI (N singleton copies, each with COMM_WORLD of size 1: the
+launcher's MPI is not the venv's MPICH), :func:`world_comm` refuses with one line instead of running N
+copies into one folder or silently one rank.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+from dataclasses import dataclass
+
+from ..errors import UserError
+from ..lammps_runtime import mpi_environment, venv_lib_dir
+
+MAX_RANKS = 4096  # upper bound of --np (a sanity bound, far above a single node)
+
+# (size variable, rank variable, launcher) in the order they are trusted
+_LAUNCHER_VARS = (
+    ("PMI_SIZE", "PMI_RANK", "MPI (PMI)"),
+    ("OMPI_COMM_WORLD_SIZE", "OMPI_COMM_WORLD_RANK", "Open MPI"),
+    ("PMIX_SIZE", "PMIX_RANK", "PMIx"),
+    ("MPI_LOCALNRANKS", "MPI_LOCALRANKID", "MPI"),
+)
+
+
+@dataclass(frozen=True)
+class Launch:
+    """What the launcher declares: ``tasks`` processes, this one is ``rank``; ``source`` names the variable."""
+
+    tasks: int = 1
+    rank: int = 0
+    source: str = ""
+
+    @property
+    def parallel(self) -> bool:
+        return self.tasks > 1
+
+
+def _int(env, name) -> int | None:
+    with contextlib.suppress(TypeError, ValueError):
+        return int(env.get(name))
+    return None
+
+
+def detect_launch(environ=None) -> Launch:
+    """The launcher's declared task count and this process' rank (1 task when nothing launched us)."""
+    env = os.environ if environ is None else environ
+    for size_var, rank_var, _ in _LAUNCHER_VARS:
+        size = _int(env, size_var)
+        if size is not None and size > 1:
+            return Launch(size, _int(env, rank_var) or 0, f"{size_var}={size}")
+    if env.get("SLURM_STEP_ID") is not None or env.get("SLURM_STEPID") is not None:
+        for size_var in ("SLURM_STEP_NUM_TASKS", "SLURM_NTASKS"):
+            size = _int(env, size_var)
+            if size is not None and size > 1:
+                return Launch(size, _int(env, "SLURM_PROCID") or 0, f"srun {size_var}={size}")
+    return Launch()
+
+
+def launched_under_mpi() -> bool:
+    """True when a launcher (mpirun/mpiexec/srun) started this process as one of several tasks."""
+    return detect_launch().parallel
+
+
+def world_comm():
+    """``MPI.COMM_WORLD`` when launched as several tasks that share it (mpi4py imported first), else None.
+
+    Raises :class:`epd.errors.UserError` when the launcher declares N > 1 tasks but this process'
+    COMM_WORLD does not have N ranks (it cannot join the launcher's MPI).
+    """
+    launch = detect_launch()
+    if not launch.parallel:
+        return None
+    from mpi4py import MPI  # import before creating LAMMPS
+
+    size = MPI.COMM_WORLD.Get_size()
+    if size != launch.tasks:
+        raise UserError(
+            f"launched as {launch.tasks} tasks ({launch.source}) but this process' MPI sees {size} rank(s): "
+            "it cannot join the launcher's MPI (epd uses the venv's MPICH); refusing to run "
+            f"{launch.tasks} separate copies. Use the venv's mpirun or `epd run --np N`, or srun --mpi=pmi2")
+    return MPI.COMM_WORLD if size > 1 else None
+
+
+def mpirun_command(np_: int, args: list[str]) -> tuple[list[str], dict[str, str]]:
+    """The command and environment that run ``epd <args>`` on ``np_`` MPI ranks from this venv."""
+    mpirun = venv_lib_dir().parent / "bin" / "mpirun"
+    cmd = [str(mpirun), "-np", str(int(np_)), sys.executable, "-m", "epd.cli", *args]
+    return cmd, mpi_environment()
