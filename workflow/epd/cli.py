@@ -3,6 +3,11 @@
 A command module defines ``register(subparsers)`` which adds its parser and
 sets ``func`` (called with the parsed args; returns an exit code).
 Add a command by adding its module name to COMMANDS.
+
+One error path for every command (:func:`main`): whatever a command raises reaches the user as one line
+``epd <command>: error: <cause>`` on stderr, never as a traceback (the hidden option ``--debug``, anywhere
+on the command line, shows it). Exit codes: 0 done, 1 a failed run or an internal error, 2 bad input
+(options, scene, files and folders given), 128 + N a run stopped by signal N (130 SIGINT, 143 SIGTERM).
 """
 
 from __future__ import annotations
@@ -12,7 +17,9 @@ import importlib
 import sys
 
 from . import __version__
-from .errors import InputError
+from .errors import InputError, RunInterrupted, SimulationError, UserError, one_line
+
+__all__ = ["COMMANDS", "UserError", "build_parser", "error_line", "main"]
 
 COMMANDS = [
     "potential",
@@ -25,12 +32,15 @@ COMMANDS = [
 ]
 
 
-class UserError(Exception):  # noqa: N818
-    """An error caused by user input: printed as one line, exit code 2, no traceback."""
+class _Parser(argparse.ArgumentParser):
+    """argparse with its usage errors on one line (exit 2), like every other error of epd."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {one_line(message)} (see `{self.prog} --help`)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="epd", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="epd", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"epd {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMANDS:
@@ -44,14 +54,51 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def error_line(exc: BaseException) -> tuple[int, str]:
+    """(exit code, one-line message) for an exception that ended a command."""
+    if isinstance(exc, RunInterrupted):
+        return 128 + exc.signum, one_line(str(exc))
+    if isinstance(exc, (InputError, UserError)):
+        return 2, one_line(str(exc), 600)
+    if isinstance(exc, SimulationError):
+        return 1, one_line(str(exc), 1200)
+    if isinstance(exc, KeyboardInterrupt):
+        return 130, "interrupted (SIGINT)"
+    if isinstance(exc, UnicodeDecodeError):
+        return 2, f"a file given is not UTF-8 text (byte {exc.start}: {exc.reason}); is it a binary file?"
+    if isinstance(exc, OSError):
+        where = f"{exc.filename}: " if exc.filename else ""
+        return 2, one_line(f"{where}{exc.strerror or exc}")
+    if isinstance(exc, MemoryError):
+        return 1, "out of memory"
+    return 1, one_line(f"internal error: {type(exc).__name__}: {exc} (`epd --debug ...` shows the traceback)")
+
+
+def _prints() -> bool:
+    """Only the first task of a launch prints (every rank of an MPI run goes through main)."""
+    from .run.mpi import detect_launch
+
+    return detect_launch().rank == 0
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    argv = [a for a in argv if a != "--debug"]
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (UserError, InputError) as exc:
-        print(f"epd {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+    except SystemExit:
+        raise
+    except BaseException as exc:  # noqa: BLE001 - the one error path of the CLI
+        if debug:
+            raise
+        code, line = error_line(exc)
+        if _prints():
+            label = "" if isinstance(exc, RunInterrupted) else "error: "
+            print(f"epd {args.command}: {label}{line}", file=sys.stderr)
+        return code
 
 
 if __name__ == "__main__":

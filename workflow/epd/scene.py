@@ -46,7 +46,7 @@ from typing import Any
 import yaml
 
 from . import constants as C
-from .errors import InputError
+from .errors import InputError, one_line, short
 
 NAME_RE = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 TEXT_RE = re.compile(r"^[A-Za-z0-9 _.,;:()+/=%-]{0,200}$")
@@ -408,6 +408,7 @@ def _validate(raw: dict, base_dir: Path | None) -> dict:
             p = base_dir / p
         if not p.is_file():
             raise InputError("particles.zeta_csv", particles["zeta_csv"], "'default' or an existing CSV file")
+        _check_zeta_csv(p, particles["zeta_csv"])
         particles["zeta_csv"] = str(p.resolve())
     _check_geometry(doc)
     return doc
@@ -499,6 +500,21 @@ def _canonical(d):
     return d
 
 
+def _check_zeta_csv(p: Path, given) -> None:
+    """A zeta CSV that cannot be read (binary, empty, not pH,zeta_mV) is refused here, naming the key."""
+    from .physics.zeta import ZetaCurve
+
+    try:
+        ZetaCurve.from_csv(p)
+    except InputError as exc:
+        raise InputError("particles.zeta_csv", given, f"a readable pH,zeta_mV CSV ({exc.field}: {exc.allowed})") from None
+    except UnicodeDecodeError:
+        raise InputError("particles.zeta_csv", given, "a text CSV with columns pH,zeta_mV (this one is binary)") from None
+    except (ValueError, IndexError) as exc:
+        raise InputError("particles.zeta_csv", given, f"a CSV with a header pH,zeta_mV and at least two rows "
+                         f"({one_line(str(exc) or type(exc).__name__, 80)})") from None
+
+
 def scene_from_dict(raw: dict, base_dir: str | Path | None = None, source: str = "inline") -> Scene:
     """Validate a scene given as a dict (the parsed YAML) and return a :class:`Scene`."""
     return Scene(_validate(copy.deepcopy(raw), Path(base_dir) if base_dir is not None else None), source)
@@ -512,13 +528,74 @@ def load_scene(path_or_name) -> Scene:
     if not p.is_file():
         shipped = ", ".join(sorted(q.stem for q in SCENES_DIR.glob("*.yaml")))
         raise InputError("scene", str(path_or_name), f"an existing YAML file or a shipped scene name ({shipped})")
+    if p.stat().st_size > MAX_SCENE_BYTES:
+        raise InputError("scene", str(p), f"a scene file of at most {MAX_SCENE_BYTES // 1000} kB")
     try:
-        raw = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        where = f" (line {line + 1})" if line is not None else ""
-        raise InputError("scene", str(p), f"valid YAML{where}: {str(exc).splitlines()[0]}") from None
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError("scene", str(p), "a UTF-8 text YAML file (this one is binary)") from None
+    if "\0" in text:
+        raise InputError("scene", str(p), "a UTF-8 text YAML file (this one holds NUL bytes)")
+    raw = load_yaml(text, str(p))
     return scene_from_dict(raw, base_dir=p.parent, source=str(p))
+
+
+MAX_SCENE_BYTES = 1_000_000
+MAX_YAML_NODES = 100_000  # nodes of the document with every alias expanded (a billion-laughs bomb is refused)
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that refuses duplicate keys (YAML allows them; the second would silently win)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                continue  # the base class reports unhashable keys
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {short(key)} (first at line {seen[key] + 1}); "
+                    "each key may appear once", key_node.start_mark)
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
+def _expanded_nodes(node, memo: dict) -> int:
+    """Number of nodes of ``node`` with aliases expanded (memoised on shared nodes, so O(distinct nodes))."""
+    key = id(node)
+    if key in memo:
+        return memo[key]
+    memo[key] = MAX_YAML_NODES + 1  # a recursive alias counts as too large
+    if isinstance(node, yaml.MappingNode):
+        n = 1 + sum(_expanded_nodes(k, memo) + _expanded_nodes(v, memo) for k, v in node.value)
+    elif isinstance(node, yaml.SequenceNode):
+        n = 1 + sum(_expanded_nodes(v, memo) for v in node.value)
+    else:
+        n = 1
+    memo[key] = min(n, 10 * MAX_YAML_NODES)
+    return memo[key]
+
+
+def load_yaml(text: str, source: str = "scene"):
+    """Parse YAML text safely: duplicate keys refused, alias expansion bounded; errors as one InputError."""
+    try:
+        loader = _StrictLoader(text)
+        try:
+            node = loader.get_single_node()
+            if node is not None and _expanded_nodes(node, {}) > MAX_YAML_NODES:
+                raise InputError("scene", source, f"a YAML document of at most {MAX_YAML_NODES} values with its "
+                                 "aliases expanded (anchors/aliases expand to too much)")
+            return loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise InputError("scene", source, f"valid YAML{where}: {one_line(problem, 200)}") from None
 
 
 def shipped_scenes() -> list[str]:

@@ -14,7 +14,8 @@ import math
 
 import numpy as np
 
-from ..cli import UserError
+from ..errors import UserError
+from .output import check_output_file
 from ..errors import InputError
 from ..physics.electrochem import (
     CLOSURES,
@@ -77,8 +78,8 @@ def _validate(args) -> None:
         _check("--x-max-um", args.x_max_um, "finite > 0 (um)", lambda v: v > 0.0)
     _check("--points", float(args.points), f"an integer 2..{MAX_POINTS}", lambda v: 2 <= v <= MAX_POINTS)
     _check("--target-pH", args.target_pH, "0 < pH < 14", lambda v: 0.0 < v < 14.0)
-    if args.plot is not None and not args.plot.lower().endswith((".png", ".pdf")):
-        raise UserError(f"--plot: {args.plot!r} is not allowed; a file name ending in .png or .pdf")
+    if args.plot is not None:
+        check_output_file("--plot", args.plot)
 
 
 def _as_user_error(exc: InputError) -> UserError:

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..constants import H_MIN_DEFAULT, K_B, TEMPERATURE, WATER_EPS_R, ZRO2_HAMAKER
 from ..errors import InputError
+from .output import check_output_file
 from ..physics.debye import kappa_from_ionic_strength
 from ..physics.dlvo import dlvo_energy, dlvo_landscape, edl_energy, vdw_energy
 
@@ -74,6 +75,8 @@ def _nm(x):
 
 def run(args) -> int:
     a1, a2, z1, z2, kappa = _inputs(args)
+    if args.plot:
+        check_output_file("--plot", args.plot)
     h_min = args.h_min_nm * 1e-9
     land = dlvo_landscape(a1, a2, z1, z2, kappa, args.hamaker_J, args.eps_r, args.temperature_K, h_min)
     out = {
