@@ -381,7 +381,7 @@ class _Driver:
                     self._dump_bytes_per_chunk = max(self._dump_bytes_per_chunk, dump.stat().st_size - size0)
                 self.step = end
                 self.check(end)
-                signum = self.allmax(self.stop.signum)
+                signum = self.allmax(self.stop.signum) if end < stop else 0  # at the last step: completed
                 restart_due = end == stop or bool(restart_every and end % restart_every == 0) or bool(signum)
                 rewound = self.dispatcher.rewind(end) if self.dispatcher is not None else False
                 if restart_due:
