@@ -216,6 +216,11 @@ def test_run_writes_outputs_and_run_json(tmp_path):
     assert res.last_step == 400 and res.natoms == 30
     log = (out / "log.lammps").read_text()
     assert "Loop time" in log
+    # LAMMPS' warnings are counted and summarised (the hybrid style's per-type masses, once per run command)
+    n_warn = sum(1 for line in log.splitlines() if line.startswith("WARNING"))
+    assert n_warn > 0 and meta["lammps_warnings"]["count"] == n_warn
+    assert "per-atom masses will be used" in meta["lammps_warnings"]["messages"][0]["message"]
+    assert meta["mpi_ranks"] == 1 and len(meta["run_id"]) == 12
 
 
 @pytest.mark.lammps

@@ -429,8 +429,11 @@ def _check_geometry(doc: dict) -> None:
                                      f"in {lo:g} <= x <= {L - (a_max if d == 1 else 0.0):g} um (inside the box)")
         return
     y0 = dom["suspension"]["y_min_um"]
+    if y0 < a_max:
+        raise InputError("domain.suspension.y_min_um", y0, f">= the largest radius {a_max:g} um (particles start "
+                         "above the cathode)")
     h = region_height_um(doc)
-    if y0 < a_max or y0 + h > size[1] - a_max:
+    if y0 + h > size[1] - a_max:
         raise InputError("domain.suspension.fraction", dom["suspension"]["fraction"],
                          f"a region that fits: {part['count']} particles at this fraction need y from {y0:g} to "
                          f"{y0 + h:.4g} um, the box allows {a_max:g}..{size[1] - a_max:g} um (raise the fraction, "
