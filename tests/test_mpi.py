@@ -99,6 +99,35 @@ def test_epd_run_np2_paper_stable_without_noise_matches_serial(tmp_path):
     np.testing.assert_array_equal(ts, tm)
 
 
+@pytest.mark.lammps
+@pytest.mark.mpi
+def test_sigterm_of_epd_run_np2_stops_both_ranks_at_a_chunk_end(tmp_path):
+    """SIGTERM to `epd run --np 2` reaches mpirun and both ranks: one restart, run.json interrupted on 2 ranks."""
+    import json
+    import signal
+    import time
+
+    out = tmp_path / "r"
+    proc = subprocess.Popen([sys.executable, "-m", "epd.cli", "run", "paper_stable", "-o", str(out), "--steps",
+                             "5000000", "--no-progress", "--np", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    t0 = time.monotonic()
+    while not (out / "dump.lammpstrj").exists():
+        assert proc.poll() is None, proc.communicate()[1][-2000:]
+        assert time.monotonic() - t0 < 120
+        time.sleep(0.1)
+    time.sleep(2.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143, err[-2000:]
+    assert err.count("interrupted by SIGTERM") == 1 and "Traceback" not in err
+    meta = json.loads((out / "run.json").read_text())
+    assert meta["status"] == "interrupted" and meta["mpi_ranks"] == 2 and meta["steps"] == meta["interrupted_at_step"]
+    from epd.run import restart_files
+
+    assert restart_files(out)[-1][0] == meta["steps"]
+
+
 def _main(argv):
     from epd.run import run_deck, world_comm
 

@@ -138,3 +138,27 @@ def _main(argv):
 
 if __name__ == "__main__":
     _main(sys.argv[1:])
+
+
+@pytest.mark.lammps
+def test_ctrl_c_of_epd_run_with_electrolysis(tmp_path):
+    """The issue's case: Ctrl-C of `epd run default` (electrolysis: Python in the loop) is never swallowed."""
+    folder = tmp_path / "r"
+    proc = subprocess.Popen([sys.executable, "-m", "epd.cli", "run", "default", "-o", str(folder), "--no-progress"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _wait_for(folder / "dump.lammpstrj", proc, timeout=120)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err[-2000:]
+    assert "Traceback" not in err and "Exception ignored" not in err
+    assert err.strip().splitlines()[-1].startswith("epd run: scene 'default': interrupted by SIGINT at step ")
+    meta = json.loads((folder / "run.json").read_text())
+    step = meta["interrupted_at_step"]
+    assert meta["status"] == "interrupted" and 0 < step < meta["n_steps"] and meta["steps"] == step
+    res = subprocess.run([sys.executable, "-m", "epd.cli", "run", "--resume", str(folder), "--steps", "400",
+                          "--no-progress"], capture_output=True, text=True, timeout=300, check=False)
+    assert res.returncode == 0, res.stderr[-2000:]
+    meta = json.loads((folder / "run.json").read_text())
+    assert meta["status"] == "completed" and meta["steps"] == step + 400
+    assert meta["simulated_time_s"] == pytest.approx((step + 400) * meta["dt_s"], rel=1e-12)

@@ -13,6 +13,7 @@ stop at the next chunk end (restart and dump frame written, exit 130 / 143).
 
 from __future__ import annotations
 
+import signal
 import subprocess
 
 from ..errors import InputError, UserError
@@ -51,7 +52,18 @@ def _relaunch(args) -> int:
     if args.no_progress:
         argv.append("--no-progress")
     cmd, env = mpirun_command(args.np, argv)
-    return subprocess.call(cmd, env=env)
+    child = subprocess.Popen(cmd, env=env)
+
+    def forward(signum, frame):  # Ctrl-C / SIGTERM go to mpirun, which passes them to every rank
+        child.send_signal(signum)
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        code = child.wait()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    return code if code >= 0 else 128 - code
 
 
 def main(args) -> int:
