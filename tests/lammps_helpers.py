@@ -32,6 +32,7 @@ def setup_lammps(deck, folder, monkeypatch):
     deck.write(folder)
     monkeypatch.chdir(folder)
     lmp = new_lammps()
+    lmp.command("variable epd_callback index 1")  # as epd run: arms the deck's guarded fix external
     lmp.commands_string(deck.setup)
     if deck.callback is not None:
         def noop(_lmp, _step, _nlocal, _tag, _x, f):

@@ -27,6 +27,8 @@ def styles(text):
         t = line.split("#")[0].split()
         if not t:
             continue
+        if t[0] == "if" and "then" in t:  # a guarded command (the callback fix): its then-branch
+            t = [w.strip('"') for w in t[t.index("then") + 1:]]
         if t[0] == "pair_style":
             pair |= {w for w in t[1:] if w in ("table", "granular", "zero", "lj/cut")}
         if t[0] == "fix":

@@ -407,6 +407,7 @@ class _Driver:
             self.lmp = new_lammps(log=None, comm=self.comm)
             self.lmp.command(f"log {LOG_FILE} append")
             setup = self.deck.resume_setup(f"{RESTART_DIR}/{restart[1].name}")
+        self.lmp.command("variable epd_callback index 1")  # arms the deck's guarded fix external (callback set below)
         try:
             self.lmp.commands_string(setup)
         except Exception as exc:  # noqa: BLE001 - LAMMPS errors come as Exception

@@ -157,10 +157,43 @@ def aligned_inner(r_inner: float, r_cut: float, n: int, r_align: float | None) -
     return float(np.sqrt(max(r_align**2 - m * delta, 0.0)))
 
 
+#: largest relative change of a knot's force that :func:`consistent_force` makes (round-off and force extrema)
+CONSISTENCY_MAX_REL = 1e-4
+
+
+def consistent_force(r, energy, force) -> np.ndarray:
+    """Force values LAMMPS accepts as consistent with -dE/dr (its check in pair_table.cpp ``read_table``).
+
+    LAMMPS warns "force values inconsistent with -dE/dr" at every interior knot whose force lies
+    strictly above (or below) both secants -(E_i - E_i-1)/(r_i - r_i-1) and -(E_i+1 - E_i)/(r_i+1 - r_i).
+    Where the force is held constant (below h_min, and the far segment below r_split) the energy is
+    linear and the two secants equal the force up to round-off (~1e-12), so about a quarter of those
+    knots are flagged; at a force extremum the smooth force lies above both secants by O(dr^2).
+    Such a knot's force is set to the nearer secant when that moves it by at most
+    ``CONSISTENCY_MAX_REL`` of its value (the table's error is measured after this); larger
+    mismatches are left for LAMMPS to report. Values are written round-trip exact (``%.17g``),
+    so LAMMPS checks these very numbers.
+    """
+    r, e, f = (np.asarray(a, dtype=float) for a in (r, energy, force))
+    f = f.copy()
+    if f.size < 3:
+        return f
+    fl = -(e[1:-1] - e[:-2]) / (r[1:-1] - r[:-2])
+    fr = -(e[2:] - e[1:-1]) / (r[2:] - r[1:-1])
+    fi = f[1:-1]
+    bad = ((fi < fl) & (fi < fr)) | ((fi > fl) & (fi > fr))
+    nearer = np.where(np.abs(fi - fl) <= np.abs(fi - fr), fl, fr)
+    ok = bad & (np.abs(nearer - fi) <= CONSISTENCY_MAX_REL * np.abs(fi))
+    fi[ok] = nearer[ok]
+    return f
+
+
 def _segment(r_inner, r_cut, r_align, n, force_fn, energy_fn) -> TableSegment:
     r_inner = aligned_inner(r_inner, r_cut, n, r_align)
     rk = knots(r_inner, r_cut, n)
-    return TableSegment(float(r_inner), float(r_cut), int(n), np.asarray(energy_fn(rk), float), np.asarray(force_fn(rk), float))
+    energy = np.asarray(energy_fn(rk), float)
+    return TableSegment(float(r_inner), float(r_cut), int(n), energy,
+                        consistent_force(rk, energy, np.asarray(force_fn(rk), float)))
 
 
 def _probe_points(r_inner, r_cut, n) -> np.ndarray:
@@ -255,9 +288,10 @@ def table_section(keyword: str, seg: TableSegment, comment: str = "") -> str:
     lines = []
     if comment:
         lines += [f"# {c}" for c in comment.splitlines()]
-    lines += [keyword, f"N {seg.n} RSQ {seg.r_inner:.16g} {seg.r_cut:.16g}", ""]
+    # %.17g: LAMMPS reads back exactly these doubles (its -dE/dr check sees what consistent_force saw)
+    lines += [keyword, f"N {seg.n} RSQ {seg.r_inner:.17g} {seg.r_cut:.17g}", ""]
     rk = seg.r
-    lines += [f"{i + 1} {r:.16g} {e:.16g} {f:.16g}" for i, (r, e, f) in enumerate(zip(rk, seg.energy, seg.force, strict=True))]
+    lines += [f"{i + 1} {r:.17g} {e:.17g} {f:.17g}" for i, (r, e, f) in enumerate(zip(rk, seg.energy, seg.force, strict=True))]
     return "\n".join(lines) + "\n\n"
 
 

@@ -40,7 +40,12 @@ class Electrolysis(Effect):
                          f"set group all d_kappa_per_m {k0}"])
         lines = [f"# closure {ctx.data['suspension']['closure']}, profile {self.params['profile']}; pH range "
                  f"{ctx.bins[0].ph_lo:.4f}..{ctx.bins[-1].ph_hi:.4f} in {len(ctx.bins)} bins",
-                 f"fix epd_callback all external pf/callback {every} 1"]
+                 # guarded so that plain `lmp -in in.lammps` runs: epd run defines the variable as 1 first
+                 # (an index variable is not redefined); without it the states stay at their initial values
+                 "variable epd_callback index 0",
+                 f'if "${{epd_callback}} == 1" then "fix epd_callback all external pf/callback {every} 1" '
+                 "else \"print 'epd: no Python callback (deck not started by epd): particle states (type, charge, "
+                 "pH, zeta, kappa) stay frozen at their initial values'\""]
         return self.section("cathode pH model (Python callback)", lines)
 
     def callback(self, ctx):
