@@ -13,7 +13,7 @@ def test_deposit_front_and_band(tmp_path):
     p, lx = hex_deposit(20, 10)
     loose = np.array([[5 * A, 40 * A], [15 * A, 45 * A]])  # in the suspension
     dump_2d(tmp_path / "d.lammpstrj", [(0, np.vstack([p, loose]), A, None)], lx, 60 * A)
-    res = Deposit(tmp_path / "d.lammpstrj").run().results
+    res = Deposit(tmp_path / "d.lammpstrj", cathode="ylo").run().results  # no run.json: name the cathode
     assert res.count[0] == 200
     top = A + 9 * np.sqrt(3) * A + A
     assert res.front_mean_m[0] == pytest.approx(top, rel=1e-6)

@@ -76,7 +76,7 @@ def test_truncated_last_frame_names_file_and_frame(hex_dump):
     path, _, _ = hex_dump
     lines = path.read_text().splitlines(keepends=True)
     path.write_text("".join(lines[: len(lines) - 30]))  # the 5th frame loses 30 atom lines
-    tr = DumpTrajectory(path)
+    tr = DumpTrajectory(path, cathode="ylo")  # no run.json: name the cathode
     assert tr.n_frames == 4 and tr.error.frame == 4
     with pytest.raises(DumpFrameError) as err:
         DepositAnalysis(tr).run()

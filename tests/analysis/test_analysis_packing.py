@@ -17,7 +17,7 @@ SQUARE = np.pi / 4  # 0.7854
 def test_hexagonal_deposit(tmp_path):
     p, lx = hex_deposit(20, 14)
     dump_2d(tmp_path / "d.lammpstrj", [(0, p, A, None)], lx, 40 * A)
-    tr = DumpTrajectory(tmp_path / "d.lammpstrj")
+    tr = DumpTrajectory(tmp_path / "d.lammpstrj", cathode="ylo")  # no run.json: name the cathode
     phi = PackingDensity(tr).run().results
     assert abs(phi.packing_density[0] - 0.9069) < 0.002
     assert abs(phi.packing_density[0] - HEX) < 1e-5  # exact up to float32 positions
@@ -28,7 +28,7 @@ def test_hexagonal_deposit(tmp_path):
 def test_square_deposit(tmp_path):
     p, lx = square_deposit(20, 12)
     dump_2d(tmp_path / "d.lammpstrj", [(0, p, A, None)], lx, 40 * A)
-    tr = DumpTrajectory(tmp_path / "d.lammpstrj")
+    tr = DumpTrajectory(tmp_path / "d.lammpstrj", cathode="ylo")  # no run.json: name the cathode
     phi = PackingDensity(tr).run().results.packing_density[0]
     assert abs(phi - 0.785) < 0.002 and abs(phi - SQUARE) < 1e-5
     assert BondOrder(tr).run().results.psi6[0] < 0.05
@@ -40,7 +40,7 @@ def test_rsa_region(tmp_path):
     p, r = rsa(0.5, lx, ly, rng=np.random.default_rng(2))
     true = np.sum(np.pi * r**2) / (lx * ly)
     dump_2d(tmp_path / "d.lammpstrj", [(0, p, r, None)], lx, ly)
-    tr = DumpTrajectory(tmp_path / "d.lammpstrj")
+    tr = DumpTrajectory(tmp_path / "d.lammpstrj", cathode="ylo")  # no run.json: name the cathode
     whole = PackingDensity(tr, selection="all").run().results.packing_density[0]
     assert abs(whole / true - 1) < 0.01 and abs(whole - 0.5) < 0.01
     region = Region(y_min_m=5 * A, y_max_m=ly - 5 * A)
@@ -57,7 +57,7 @@ def test_mixed_radii_deposit(tmp_path):
     lx, ly = 50 * A, 40 * A
     p, r = rsa(0.45, lx, ly, radii_choice=(A, 0.5 * A), rng=np.random.default_rng(4))
     dump_2d(tmp_path / "d.lammpstrj", [(0, p, r, None)], lx, ly)
-    tr = DumpTrajectory(tmp_path / "d.lammpstrj")
+    tr = DumpTrajectory(tmp_path / "d.lammpstrj", cathode="ylo")  # no run.json: name the cathode
     f = tr.read(0)
     assert np.ptp(f.radii_m) > 0.4 * A  # the radius column was read
     true = np.sum(np.pi * r**2) / (lx * ly)
@@ -91,7 +91,7 @@ def test_mixed_radii_hexagonal_layers(tmp_path):
 def test_fcc_3d_volume_fraction(tmp_path):
     p, L = fcc(4, 4, 4)
     write_dump(tmp_path / "d.lammpstrj", [(0, p, A, None)], [0, 0, 0], [L[0], L[1] + 6 * A, L[2]])
-    tr = DumpTrajectory(tmp_path / "d.lammpstrj")
+    tr = DumpTrajectory(tmp_path / "d.lammpstrj", cathode="ylo")  # no run.json: name the cathode
     assert tr.dimension == 3
     phi = PackingDensity(tr, selection=Region(y_min_m=1.5 * A, y_max_m=L[1] - 2 * A)).run().results
     assert abs(phi.packing_density[0] - np.pi / (3 * np.sqrt(2))) < 1e-4  # 0.7405

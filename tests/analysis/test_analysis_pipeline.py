@@ -14,7 +14,7 @@ from epd.analysis.pipeline import FRAME_KEYS
 def test_3d_fcc_deposit(tmp_path):
     p, L = fcc(4, 5, 4)
     write_dump(tmp_path / "d.lammpstrj", [(0, p, A, None), (10, p, A, None)], [0, 0, 0], [L[0], L[1] + 8 * A, L[2]])
-    a = DepositAnalysis(tmp_path / "d.lammpstrj").run()
+    a = DepositAnalysis(tmp_path / "d.lammpstrj", cathode="ylo").run()
     fin = a.final
     assert fin["psi6"] is None and abs(fin["q6"] - 0.5745) < 1e-3
     assert abs(fin["packing_density"] - np.pi / (3 * np.sqrt(2))) < 1e-4
@@ -28,7 +28,7 @@ def test_frames_from_arrays_and_region():
     frames = [Frame.from_arrays(p, A, [0, 0], [lx, 30 * A], time_s=0.1 * k, step=k, index=k, interaction=inter)
               for k in range(3)]
     a = DepositAnalysis(frames, selection=Region(y_min_m=3 * A, y_max_m=10 * A)).run()
-    assert [f["time_s"] for f in a.frames] == pytest.approx([0.0, 0.1, 0.2])
+    assert [f["time_s"] for f in a.rows] == pytest.approx([0.0, 0.1, 0.2])
     assert set(FRAME_KEYS) <= set(a.final)
     assert abs(a.final["packing_density"] - 0.9069) < 0.002 and a.final["psi6"] > 0.99
     assert a.final["state"] == "undetermined" and a.t_c_s is None  # nothing ahead of the deposit

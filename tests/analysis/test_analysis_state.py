@@ -103,7 +103,7 @@ def test_coagulation_time_is_interpolated(tmp_path):
     tr = DumpTrajectory(path)
     st = SuspensionState(tr).run().results
     np.testing.assert_allclose(st.f_primary, [0, 0.2, 0.4, 0.6, 0.8])
-    assert st.state == ["stable", "stable", "stable", "coagulated", "coagulated"]  # no secondary bonds
+    assert list(st.state) == ["stable", "stable", "stable", "coagulated", "coagulated"]  # no secondary bonds
     # threshold 0.5 is crossed halfway between t = 0.02 s and 0.03 s (dt 1e-5 s, 1000 steps/frame)
     assert st.t_c_s == pytest.approx(0.025, rel=1e-9) and st.t_c_frame == 3 and st.t_c_step == pytest.approx(2500)
     ct = CoagulationTime(tr, threshold=0.3).run().results
@@ -111,7 +111,7 @@ def test_coagulation_time_is_interpolated(tmp_path):
     allp = CoagulationTime(tr, threshold=0.9, population="all").run().results
     assert allp.fraction_primary[0] == pytest.approx(160 / 200)  # the touching deposit counts here
     a = DepositAnalysis(tr).run()
-    assert a.t_c_s == pytest.approx(0.025) and [f["state"] for f in a.frames][-1] == "coagulated"
+    assert a.t_c_s == pytest.approx(0.025) and [f["state"] for f in a.rows][-1] == "coagulated"
 
 
 def test_criteria():

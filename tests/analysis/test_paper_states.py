@@ -28,7 +28,7 @@ def test_reference_runs_come_out_as_named(scene):
     assert final["time_s"] == pytest.approx(run_json["simulated_time_s"], abs=0.02)  # last dump <= end of run
     assert final["state"] == STATES[scene]
     # every frame after the first 0.4 s is in the named state, not just the last
-    assert {f["state"] for f in a.frames if f["time_s"] >= 0.4} == {STATES[scene]}
+    assert {f["state"] for f in a.rows if f["time_s"] >= 0.4} == {STATES[scene]}
     if scene == "paper_stable":
         # dense, ordered deposit: paper 80.3 % (hexagonal 90.7 %); random close packing ~0.82
         assert 0.65 <= final["packing_density"] <= 0.907

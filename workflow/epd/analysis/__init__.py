@@ -20,7 +20,7 @@ t_c), :mod:`.pipeline` (all at once, JSON and CSV). The criteria are in the modu
 and in README.md beside this file.
 """
 
-from .base import FrameAnalysis, run_analyses
+from .base import AnalysisGroup, FrameAnalysis, FrameSource, run_analyses
 from .bonds import Bonds, BondClassifier
 from .clusters import Clusters
 from .deposit import Deposit, DepositSettings, Region, find_deposit
@@ -33,7 +33,7 @@ from .profiles import Profiles
 from .state import STATES, CoagulationTime, StateCriteria, SuspensionState
 
 __all__ = [
-    "BondClassifier", "BondOrder", "Bonds", "Clusters", "CoagulationTime", "Deposit", "DepositAnalysis",
+    "AnalysisGroup", "BondClassifier", "BondOrder", "FrameSource", "Bonds", "Clusters", "CoagulationTime", "Deposit", "DepositAnalysis",
     "DepositSettings", "DumpFrameError", "DumpTrajectory", "Frame", "FrameAnalysis", "Interaction",
     "NeighborList", "PackingDensity", "Profiles", "Region", "STATES", "StateCriteria", "SuspensionState",
     "find_deposit", "local_density", "neighbor_list", "open_dump", "packing_density", "run_analyses",

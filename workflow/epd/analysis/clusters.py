@@ -2,7 +2,10 @@
 
 Clusters are the connected components of the graph of classified bonds
 (:class:`~epd.analysis.bonds.BondClassifier`; default: primary and secondary bonds), over all
-particles or a selection (e.g. the suspension ahead of the deposit). Periodic directions are
+particles or a selection (e.g. the suspension ahead of the deposit); with
+``bond_types=("contact",)``, or when the interaction is unknown (a dump without run.json or
+parameters), the contacts of :func:`~epd.analysis.neighbors.contacts` instead (clusters by
+distance; ``results.bonded_by`` says which). Periodic directions are
 respected: each cluster is unwrapped along its bonds (minimum image) before its centre and
 radius of gyration Rg = sqrt(<|p - p_cm|^2>) (centres, equal weights) are computed.
 
@@ -28,8 +31,9 @@ from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from ..errors import InputError
 from .base import FrameAnalysis
-from .bonds import KIND_NAMES, PRIMARY, SECONDARY, BondClassifier
+from .bonds import KIND_NAMES, PRIMARY, SECONDARY, BondClassifier, Bonds
 from .dump import Frame
+from .neighbors import contacts
 
 _NAME_TO_KIND = {v: k for k, v in KIND_NAMES.items()}
 
@@ -159,23 +163,39 @@ class Clusters(FrameAnalysis):
     """
 
     def __init__(self, trajectory, classifier: BondClassifier | None = None,
-                 bond_types=("primary", "secondary"), selection=None, min_size: int = 10):
-        super().__init__(trajectory)
-        bad = [b for b in bond_types if b not in ("primary", "secondary")]
-        if bad or not bond_types:
-            raise InputError("bond_types", tuple(bond_types), "a non-empty subset of ('primary', 'secondary')")
+                 bond_types=("primary", "secondary"), selection=None, min_size: int = 10, verbose: bool = False,
+                 **reader):
+        super().__init__(trajectory, verbose=verbose, **reader)
+        bond_types = tuple(bond_types)
+        if bond_types != ("contact",):
+            bad = [b for b in bond_types if b not in ("primary", "secondary")]
+            if bad or not bond_types:
+                raise InputError("bond_types", bond_types,
+                                 "a non-empty subset of ('primary', 'secondary'), or ('contact',)")
         self.classifier = classifier or BondClassifier()
-        self.kinds = tuple(_NAME_TO_KIND[b] for b in bond_types)
+        self.by_contact = bond_types == ("contact",)
+        self.kinds = () if self.by_contact else tuple(_NAME_TO_KIND[b] for b in bond_types)
         self.selection = selection
         self.min_size = int(min_size)
 
     def _prepare(self):
         self._rows = []
+        self._by = []
+
+    def _bonds(self, f: Frame):
+        """(bonds, bonded mask, by): DLVO-classified bonds, or contacts when asked or when the
+        interaction is unknown (clusters by distance, a geometry-only analysis)."""
+        if not self.by_contact and (self.classifier.interaction or f.interaction).known:
+            bonds = self.classifier.classify(f)
+            return bonds, bonds.of_kind(*self.kinds), "dlvo"
+        i, j, h, _ = contacts(f, self.classifier.contact_gap_factor)
+        bonds = Bonds(f.n, i, j, h, np.full(i.size, np.nan), np.zeros(i.size, dtype=np.int8))
+        return bonds, np.ones(i.size, dtype=bool), "contact"
 
     def _single_frame(self):
         f = self._frame
-        bonds = self.classifier.classify(f)
-        b = bonds.of_kind(*self.kinds)
+        bonds, b, by = self._bonds(f)
+        self._by.append(by)
         mask = None if self.selection is None else self.selection(f)
         labels, sizes = cluster_labels(f, bonds.i[b], bonds.j[b], mask)
         multi = sizes[sizes >= 2]
@@ -200,6 +220,7 @@ class Clusters(FrameAnalysis):
     def _conclude(self):
         a = np.array(self._rows, dtype=float).reshape(-1, 9)
         r = self.results
+        r.bonded_by = np.asarray(self._by, dtype=object)  # "dlvo" or "contact" per frame
         r.n_clusters, r.largest = a[:, 0].astype(int), a[:, 1].astype(int)
         r.mean_size, r.fraction_in_clusters = a[:, 2], a[:, 3]
         r.n_primary_bonds, r.n_secondary_bonds = a[:, 4].astype(int), a[:, 5].astype(int)

@@ -19,6 +19,11 @@ with  y_c + ``wall_exclusion_m`` <= y < y_c + front_mean - ``front_exclusion_m``
 defaults wall_exclusion = front_exclusion = one mean diameter, front_sigmas = 1. This removes
 the first layer at the wall (ordered by the wall itself) and the loose, rough front. The band
 is empty (packing density NaN) when the deposit is too thin.
+
+Without a cathode (``Frame.has_cathode`` False: a periodic y boundary, or a dump without a
+run.json or scene naming one; see :class:`~epd.analysis.dump.DumpTrajectory`) there is no
+deposit: its mask is empty, fronts and band are NaN, and the default selection of packing and
+order (``selection=None``) is every particle instead of the band.
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from ..errors import InputError
-from .base import FrameAnalysis
+from .base import READER_OPTIONS, FrameAnalysis
 from .dump import Frame
 from .neighbors import contacts
 
@@ -80,6 +85,11 @@ def find_deposit(frame: Frame, settings: DepositSettings = DepositSettings()) ->
     if key in frame.cache:
         return frame.cache[key]
     n, d = frame.n, frame.dimension
+    if not frame.has_cathode:
+        nan = float("nan")
+        info = DepositInfo(np.zeros(n, dtype=bool), np.zeros(0), nan, nan, nan, nan, nan, nan)
+        frame.cache[key] = info
+        return info
     i, j, _, wall = contacts(frame, settings.gap_factor)
     w = np.nonzero(wall)[0]
     rows = np.concatenate([i, w])
@@ -179,8 +189,25 @@ class Region:
 SELECTIONS = ("band", "deposit", "all")
 
 
+def resolve_selection(frame: Frame, selection):
+    """``selection`` with None made "band" (a cathode) or "all" (none); "band"/"deposit" need a cathode."""
+    if selection is None:
+        return "band" if frame.has_cathode else "all"
+    if selection in ("band", "deposit") and not frame.has_cathode:
+        raise InputError("selection", selection, "'all' or a Region: this dump has no cathode, hence no deposit "
+                                                 "(name one with cathode='ylo' / --cathode ylo)")
+    return selection
+
+
+def check_selection(selection):
+    if selection is not None and not isinstance(selection, Region) and selection not in SELECTIONS:
+        raise InputError("selection", selection, f"None (band, or all without a cathode), one of {SELECTIONS} "
+                                                 "or a Region")
+
+
 def select(frame: Frame, selection, settings: DepositSettings = DepositSettings()) -> np.ndarray:
-    """Mask of the particles in ``selection``: "band" (deposit band), "deposit", "all" or a Region."""
+    """Mask of the particles in ``selection``: None (auto), "band" (deposit band), "deposit", "all" or a Region."""
+    selection = resolve_selection(frame, selection)
     if isinstance(selection, Region):
         return selection.mask(frame)
     if selection == "all":
@@ -207,22 +234,26 @@ class Deposit(FrameAnalysis):
         dep.results.count[-1], dep.results.front_mean_m[-1]
     """
 
-    def __init__(self, trajectory, settings: DepositSettings | None = None, **kw):
-        super().__init__(trajectory)
+    def __init__(self, trajectory, settings: DepositSettings | None = None, verbose: bool = False, **kw):
+        reader = {k: kw.pop(k) for k in list(kw) if k in READER_OPTIONS}
+        super().__init__(trajectory, verbose=verbose, **reader)
         self.settings = settings or DepositSettings(**kw)
 
     def _prepare(self):
         self._rows = []
+        self._cathode = []
 
     def _single_frame(self):
         dep = find_deposit(self._frame, self.settings)
         self._rows.append((dep.count, dep.front_mean_m, dep.front_max_m, dep.front_roughness_m,
                            dep.band_lo_m, dep.band_hi_m))
+        self._cathode.append(self._frame.has_cathode)
         self._last = dep
 
     def _conclude(self):
         a = np.array(self._rows, dtype=float).reshape(-1, 6)
         r = self.results
+        r.has_cathode = np.asarray(self._cathode, dtype=bool)
         r.count = a[:, 0].astype(int)
         r.front_mean_m, r.front_max_m, r.front_roughness_m = a[:, 1], a[:, 2], a[:, 3]
         r.band_lo_m, r.band_hi_m = a[:, 4], a[:, 5]

@@ -105,6 +105,11 @@ class Interaction:
                 if k in d and d[k] is not None}
         return cls(**{k: float(v) for k, v in keys.items()}, source=source)
 
+    @property
+    def known(self) -> bool:
+        """True when the DLVO parameters were given (run.json, scene or arguments), not defaults."""
+        return self.source != "defaults"
+
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in ("radius_m", "hamaker_J", "eps_r", "temperature_K", "h_min_m",
                                               "zeta_V", "kappa_per_m", "source")}
@@ -135,6 +140,7 @@ class Frame:
     interaction: Interaction = field(default_factory=Interaction)
     source: str = ""
     cache: dict = field(default_factory=dict, repr=False)
+    has_cathode: bool = True
 
     def __post_init__(self):
         self.positions_m = np.asarray(self.positions_m, dtype=float)
@@ -161,6 +167,23 @@ class Frame:
         if periodic is None:
             periodic = [True, False] if pos.shape[1] == 2 else [True, False, True]
         return cls(pos, radii_m, box_lo_m, box_hi_m, periodic, **kw)
+
+    @property
+    def frame(self) -> int:
+        """Frame number in the dump (MDAnalysis ``ts.frame``)."""
+        return self.index
+
+    @property
+    def time(self) -> float:
+        """Time in s (MDAnalysis ``ts.time``); NaN when dt is unknown."""
+        return float("nan") if self.time_s is None else float(self.time_s)
+
+    def subset(self, indices) -> "Frame":
+        """The frame of the atoms ``indices`` only (an AtomGroup's selection); fresh cache."""
+        ix = np.asarray(indices, dtype=np.int64)
+        return replace(self, positions_m=self.positions_m[ix], radii_m=self.radii_m[ix], ids=self.ids[ix],
+                       types=self.types[ix], columns={k: np.asarray(v)[ix] for k, v in self.columns.items()},
+                       cache={})
 
     @property
     def n(self) -> int:
@@ -345,16 +368,27 @@ class DumpTrajectory:
         None = run.json ``dimension``, else 2 when all z of the first frame are equal.
     interaction : Interaction, dict or None
         Bulk DLVO parameters; None = run.json ``interaction`` (missing keys: defaults).
-    cathode_y_m : float
-        Position of the cathode plane (contract: y = 0).
+    cathode : None, "ylo" or "none"
+        Where the deposition electrode is. None: from the run's metadata (run.json or scene): the
+        run-output contract's cathode plane y = 0 when the y boundary is not periodic and the
+        scene has the ``electrode`` effect (a run.json without a scene: the contract); without
+        metadata there is none. "ylo": the lower y boundary of the box (not periodic). "none":
+        no cathode. Deposit analyses (deposit, front, band) need one; without it packing and order
+        are measured over all particles and the state over the whole suspension.
+    cathode_y_m : float or None
+        Position of the cathode plane (None: y = 0 by the contract, the box's lower y for "ylo").
 
     Attributes: ``n_frames`` (readable frames), ``error`` (the :class:`DumpFrameError` of the
     structural scan, or None), ``periodic``, ``dimension``, ``length_scale_m``, ``dt_s``,
-    ``interaction``, ``columns`` (per-atom columns read), ``universe``.
+    ``interaction`` (``interaction.known``: False when no parameters were given, the DLVO-based
+    analyses then report ``unknown``), ``has_cathode``, ``cathode_y_m``, ``notes`` (one line each:
+    what is unknown and what to pass), ``columns`` (per-atom columns read), ``universe``.
     """
 
+    CATHODES = (None, "ylo", "none")
+
     def __init__(self, path, run_json=None, length_unit=None, dt_s=None, radius_m=None, dimension=None,
-                 interaction=None, cathode_y_m: float = 0.0):
+                 interaction=None, cathode=None, cathode_y_m: float | None = None):
         self.path = Path(path)
         if not self.path.is_file():
             raise InputError("dump", str(path), "an existing LAMMPS dump file")
@@ -393,15 +427,22 @@ class DumpTrajectory:
             base = dict(meta.get("interaction") or {})
             src = str(meta.get("_source", "run.json")) if base else "defaults"
             if isinstance(interaction, dict):
-                base.update({k: v for k, v in interaction.items() if v is not None})
-                src = "arguments" if src == "defaults" else src + "+arguments"
+                given = {k: v for k, v in interaction.items() if v is not None}
+                if src == "defaults" and given and not {"zeta_V", "kappa_per_m"} <= set(given):
+                    missing = "zeta_V (--zeta-mV)" if "zeta_V" not in given else "kappa_per_m (--debye-length-nm)"
+                    raise InputError("interaction", sorted(given),
+                                     f"both zeta_V and kappa_per_m without a run.json or scene; add {missing}")
+                base.update(given)
+                if given:
+                    src = "arguments" if src == "defaults" else src + "+arguments"
             inter = Interaction.from_mapping(base, src) if base else Interaction()
         if radius_m is not None:
             if not (isinstance(radius_m, (int, float)) and math.isfinite(radius_m) and radius_m > 0):
                 raise InputError("radius_m", radius_m, "a radius > 0 m")
             inter = replace(inter, radius_m=float(radius_m))
         self.interaction = inter
-        self.cathode_y_m = float(cathode_y_m)
+        if cathode not in self.CATHODES:
+            raise InputError("cathode", cathode, "None (from run.json or scene), 'ylo' (the lower y boundary) or 'none'")
 
         self._scan = _scan(self.path)
         self.error = self._scan.error
@@ -417,6 +458,7 @@ class DumpTrajectory:
         self._read_columns = extra[:1] + self.columns
         self.has_radius = bool(extra)
         self.periodic3 = np.array([f[0] == "p" for f in self._scan.periodic_flags], dtype=bool)
+        self._find_cathode(cathode, cathode_y_m)
 
         self.universe = None
         if self.n_frames > 0:
@@ -442,6 +484,39 @@ class DumpTrajectory:
             self.types = np.asarray(self.universe.atoms.types)
         else:
             self.ids = self.types = None
+
+        self.notes = []
+        if not self.interaction.known:
+            self.notes.append("no interaction parameters (no run.json): DLVO bonds, state and t_c are unknown; "
+                              "pass --scene SCENE, or --zeta-mV and --debye-length-nm")
+        if not self.has_cathode:
+            why = ("the y boundary is periodic" if self.periodic3[1] else
+                   "no run.json or scene names one" if not self.meta else "the run has no electrode")
+            self.notes.append(f"no cathode ({why}): no deposit metrics; packing and order over all particles"
+                              + ("" if self.periodic3[1] else "; pass --cathode ylo if the lower y boundary is one"))
+        if not self.has_radius and "radius_m" not in (self.meta.get("interaction") or {}) and radius_m is None:
+            self.notes.append(f"no radius column: every particle has radius {self.interaction.radius_m * 1e9:g} nm "
+                              "(pass --radius-nm)")
+
+    def _find_cathode(self, cathode, cathode_y_m):
+        periodic_y = bool(self.periodic3[1])
+        if cathode == "none":
+            has = False
+        elif cathode == "ylo":
+            if periodic_y:
+                raise InputError("cathode", "ylo", "a non-periodic lower y boundary (this dump's y is periodic)")
+            has = True
+            if cathode_y_m is None and self._scan.n_good:
+                cathode_y_m = float(self._scan.box_lo[0][1]) * self.length_scale_m
+        else:
+            scene = self.meta.get("scene")
+            effects = scene.get("effects") if isinstance(scene, dict) else None
+            names = set()
+            for e in effects or ():
+                names |= set(e) if isinstance(e, dict) else {str(e)}
+            has = bool(self.meta) and not periodic_y and (effects is None or "electrode" in names)
+        self.has_cathode = bool(has)
+        self.cathode_y_m = 0.0 if cathode_y_m is None else float(cathode_y_m)
 
     @property
     def n_atoms(self) -> int:
@@ -500,6 +575,7 @@ class DumpTrajectory:
             types=self.types,
             columns=data,
             cathode_y_m=self.cathode_y_m,
+            has_cathode=self.has_cathode,
             interaction=self.interaction,
             source=str(self.path),
         )

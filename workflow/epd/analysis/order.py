@@ -27,7 +27,7 @@ from scipy.special import sph_harm_y
 
 from ..errors import InputError
 from .base import FrameAnalysis
-from .deposit import DepositSettings, select
+from .deposit import DepositSettings, check_selection, select
 from .dump import Frame
 from .neighbors import MODES, NeighborList, coordination, neighbor_list
 
@@ -102,9 +102,11 @@ class BondOrder(FrameAnalysis):
     ``last_mask`` (N,).
     """
 
-    def __init__(self, trajectory, selection="band", neighbors: str = "voronoi", k: int = 6,
-                 cutoff_factor: float = 1.2, settings: DepositSettings | None = None):
-        super().__init__(trajectory)
+    def __init__(self, trajectory, selection=None, neighbors: str = "voronoi", k: int = 6,
+                 cutoff_factor: float = 1.2, settings: DepositSettings | None = None, verbose: bool = False,
+                 **reader):
+        super().__init__(trajectory, verbose=verbose, **reader)
+        check_selection(selection)
         if neighbors not in MODES:
             raise InputError("neighbors", neighbors, f"one of {MODES}")
         self.selection, self.neighbors, self.k, self.cutoff_factor = selection, neighbors, k, cutoff_factor

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import InputError
 from .base import FrameAnalysis
-from .deposit import DepositSettings, Region, find_deposit, select
+from .deposit import DepositSettings, Region, check_selection, find_deposit, resolve_selection, select
 from .dump import Frame
 from .neighbors import diagram, local_density
 
@@ -50,14 +50,16 @@ def slab_fraction(frame: Frame, y_lo: float, y_hi: float) -> float:
     return float(inside.sum() / (lateral * (y_hi - y_lo)))
 
 
-def packing_density(frame: Frame, selection="band", method: str = "voronoi",
+def packing_density(frame: Frame, selection=None, method: str = "voronoi",
                     settings: DepositSettings = DepositSettings()) -> tuple[float, np.ndarray]:
     """Packing density of ``selection`` ("band", "deposit", "all" or a :class:`Region`).
 
-    Returns ``(phi, mask)``; phi is NaN for an empty selection.
+    Returns ``(phi, mask)``; phi is NaN for an empty selection. ``None``: the band when the frame
+    has a cathode, else all particles.
     """
     if method not in METHODS:
         raise InputError("method", method, f"one of {METHODS}")
+    selection = resolve_selection(frame, selection)
     mask = select(frame, selection, settings)
     if method == "exact":
         if selection == "band":
@@ -95,9 +97,10 @@ class PackingDensity(FrameAnalysis):
         PackingDensity(traj, selection=Region(y_min_m=2e-6, y_max_m=8e-6)).run().results.packing_density
     """
 
-    def __init__(self, trajectory, selection="band", method: str = "voronoi",
-                 settings: DepositSettings | None = None):
-        super().__init__(trajectory)
+    def __init__(self, trajectory, selection=None, method: str = "voronoi",
+                 settings: DepositSettings | None = None, verbose: bool = False, **reader):
+        super().__init__(trajectory, verbose=verbose, **reader)
+        check_selection(selection)
         if method not in METHODS:
             raise InputError("method", method, f"one of {METHODS}")
         self.selection, self.method = selection, method

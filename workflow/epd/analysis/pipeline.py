@@ -4,16 +4,24 @@
 :class:`Clusters`, :class:`SuspensionState` and :class:`Profiles` over one trajectory (each
 frame read once, intermediate results shared) and assembles:
 
-- ``frames``: one dict per frame with at least ``time_s``, ``packing_density``, ``psi6``
+- ``rows``: one dict per frame with at least ``time_s``, ``packing_density``, ``psi6``
   (None in 3D, where ``q6`` is given), ``deposit_count`` and ``state`` (see :data:`FRAME_KEYS`);
+  the same quantities as numpy arrays (n_frames,) on ``results`` (``results.packing_density``,
+  ``results.psi6``, ``results.state``, ...); ``frames`` and ``times`` are MDAnalysis' arrays;
 - ``final``: the dict of the last analysed frame; ``t_c_s``: the coagulation time or None;
 - tables (:meth:`DepositAnalysis.write_tables`): ``frames.csv``, ``profiles.csv``,
   ``clusters.csv``, ``particles.csv`` and ``bonds.csv`` (last frame), ``analysis.json``.
 
+Quantities that cannot be measured are None in the rows and NaN in the arrays: deposit metrics
+without a cathode, bond fractions without an interaction (state ``unknown``); ``notes`` says why
+and what to pass.
+
 Example::
 
+    import MDAnalysis as mda
     from epd.analysis import DepositAnalysis
-    a = DepositAnalysis("runs/paper_stable/dump.lammpstrj").run()
+    u = mda.Universe("runs/paper_stable/dump.lammpstrj", format="LAMMPSDUMP")
+    a = DepositAnalysis(u).run(verbose=True)
     a.final["packing_density"], a.final["state"], a.t_c_s
 """
 
@@ -26,10 +34,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .base import FrameAnalysis, run_analyses
+from .base import READER_OPTIONS, AnalysisGroup, FrameAnalysis, as_source
 from .bonds import KIND_NAMES, BondClassifier
 from .clusters import Clusters
-from .deposit import Deposit, DepositSettings, Region
+from .deposit import Deposit, DepositSettings, Region, check_selection
 from .dump import DumpTrajectory
 from .order import BondOrder
 from .packing import PackingDensity
@@ -67,13 +75,14 @@ def _clean(v):
     return v
 
 
-class DepositAnalysis:
+class DepositAnalysis(AnalysisGroup):
     """Deposit, packing, order, clusters, suspension state and profiles of one trajectory.
 
     Parameters
     ----------
-    trajectory : DumpTrajectory, path, or sequence of Frame
-    selection : "band" (deposit band, default), "deposit", "all" or :class:`Region`
+    trajectory : Universe, AtomGroup, DumpTrajectory, path, or sequence of Frame
+    selection : None (default: the deposit band; all particles without a cathode), "band",
+        "deposit", "all" or :class:`Region`
         Where packing density and order are measured ("analysed as a region" = a Region).
     method : "voronoi" | "exact"       (packing-density estimator, see :mod:`.packing`)
     neighbors : str                    (order-parameter neighbours, see :mod:`.neighbors`)
@@ -84,15 +93,18 @@ class DepositAnalysis:
     bin_width_m : float or None        (profiles; None = one mean diameter)
     profile_every : int or None        (keep every k-th frame's profiles and the last; None: so
                                         that at most ~200 are kept, bounding memory)
+    verbose : bool                     (MDAnalysis' progress bar)
+    reader : keyword arguments of :class:`DumpTrajectory` for a path or Universe (``cathode``,
+        ``interaction``, ``dt_s``, ``length_unit``, ``radius_m``, ``run_json``, ``dimension``)
     """
 
-    def __init__(self, trajectory, selection="band", method="voronoi", neighbors="voronoi",
+    def __init__(self, trajectory, selection=None, method="voronoi", neighbors="voronoi",
                  settings: DepositSettings | None = None, classifier: BondClassifier | None = None,
                  criteria: StateCriteria | None = None, zone_thickness_m=None, bin_width_m=None,
-                 profile_every: int | None = None):
-        if isinstance(trajectory, (str, bytes)) or hasattr(trajectory, "__fspath__"):
-            trajectory = DumpTrajectory(trajectory)
-        self.trajectory = trajectory
+                 profile_every: int | None = None, verbose: bool = False, **reader):
+        check_selection(selection)
+        trajectory = as_source(trajectory, **reader)
+        self.trajectory = trajectory.trajectory
         self.settings = settings or DepositSettings()
         self.classifier = classifier or BondClassifier(contact_gap_factor=self.settings.gap_factor)
         self.criteria = criteria or StateCriteria()
@@ -108,11 +120,12 @@ class DepositAnalysis:
         self.profiles = Profiles(trajectory, bin_width_m, neighbors=neighbors, settings=self.settings,
                                  every=profile_every)
         self._last = _LastFrame(trajectory)
-        self.analyses = [self.deposit, self.packing, self.order, self.clusters, self.state, self.profiles, self._last]
-        self.error = None
-        self.frames: list[dict] = []
+        super().__init__([self.deposit, self.packing, self.order, self.clusters, self.state, self.profiles,
+                          self._last], verbose=verbose)
+        self.rows: list[dict] = []
+        self.notes = list(getattr(self.trajectory, "notes", []))
         self.options = {
-            "selection": selection if isinstance(selection, str) else {k: v for k, v in vars(selection).items()},
+            "selection": selection if selection is None or isinstance(selection, str) else {k: v for k, v in vars(selection).items()},
             "method": method, "neighbors": neighbors,
             "contact_gap_factor": self.settings.gap_factor,
             "wall_exclusion_m": self.settings.wall_exclusion_m, "front_exclusion_m": self.settings.front_exclusion_m,
@@ -123,32 +136,45 @@ class DepositAnalysis:
             "bin_width_m": bin_width_m, "profile_every": profile_every,
         }
 
-    def run(self, start=None, stop=None, step=None, on_error="raise") -> "DepositAnalysis":
-        """Analyse; a corrupt frame ends the pass after the good frames (see :func:`run_analyses`)."""
-        try:
-            self.error = run_analyses(self.analyses, start, stop, step, on_error="keep")
-        finally:
-            self._assemble()
-        if self.error is not None and on_error == "raise":
-            raise self.error
-        return self
-
     # --- assembly ------------------------------------------------------------------------
-    def _assemble(self):
-        if not getattr(self.deposit, "_ran", False):
-            return
+    def _conclude(self):
+        super()._conclude()
         d, p, o, c, s = (a.results for a in (self.deposit, self.packing, self.order, self.clusters, self.state))
         n = self.deposit.n_frames
         three_d = "q6" in o
         n_part = self._last.frame.n if getattr(self._last, "frame", None) is not None else 0
+        nan = np.full(n, np.nan)
+        r = self.results
+        r.n_particles = np.full(n, n_part, dtype=int)
+        r.has_cathode = d.has_cathode
+        r.deposit_count = np.where(d.has_cathode, d.count, -1)
+        for key in ("front_mean_m", "front_max_m", "front_roughness_m", "band_lo_m", "band_hi_m"):
+            r[key] = d[key]
+        r.n_band, r.packing_density, r.local_density_mean = p.n_selected, p.packing_density, p.local_density_mean
+        r.psi6, r.q6 = (nan, o.order) if three_d else (o.order, nan)
+        r.order_local_mean, r.coordination_mean = o.order_local_mean, o.coordination_mean
+        r.state, r.regime_dlvo = s.state, s.regime_dlvo
+        r.f_primary, r.f_secondary, r.f_bound, r.n_zone = s.f_primary, s.f_secondary, s.f_bound, s.n_zone
+        r.n_clusters, r.largest_cluster, r.mean_cluster_size = c.n_clusters, c.largest, c.mean_size
+        r.fraction_in_clusters, r.fractal_dimension = c.fraction_in_clusters, c.fractal_dimension
+        r.fractal_dimension_ensemble, r.clusters_bonded_by = c.fractal_dimension_ensemble, c.bonded_by
+        dlvo = c.bonded_by == "dlvo"
+        r.n_primary_bonds = np.where(dlvo, c.n_primary_bonds, -1)
+        r.n_secondary_bonds = np.where(dlvo, c.n_secondary_bonds, -1)
+        r.t_c_s, r.t_c_step = s.t_c_s, s.t_c_step
         rows = []
         for k in range(n):
+            cath = bool(d.has_cathode[k])
+
+            def dep(v, cath=cath):
+                return _clean(v) if cath else None
+
             rows.append({
                 "frame": int(d.frame[k]), "step": int(d.step[k]), "time_s": _clean(d.time_s[k]),
                 "n_particles": n_part,
-                "deposit_count": int(d.count[k]), "front_mean_m": _clean(d.front_mean_m[k]),
-                "front_max_m": _clean(d.front_max_m[k]), "front_roughness_m": _clean(d.front_roughness_m[k]),
-                "band_lo_m": _clean(d.band_lo_m[k]), "band_hi_m": _clean(d.band_hi_m[k]),
+                "deposit_count": int(d.count[k]) if cath else None, "front_mean_m": dep(d.front_mean_m[k]),
+                "front_max_m": dep(d.front_max_m[k]), "front_roughness_m": dep(d.front_roughness_m[k]),
+                "band_lo_m": dep(d.band_lo_m[k]), "band_hi_m": dep(d.band_hi_m[k]),
                 "n_band": int(p.n_selected[k]),
                 "packing_density": _clean(p.packing_density[k]),
                 "local_density_mean": _clean(p.local_density_mean[k]),
@@ -160,15 +186,16 @@ class DepositAnalysis:
                 "f_bound": _clean(s.f_bound[k]), "n_zone": int(s.n_zone[k]), "regime_dlvo": s.regime_dlvo[k],
                 "n_clusters": int(c.n_clusters[k]), "largest_cluster": int(c.largest[k]),
                 "mean_cluster_size": _clean(c.mean_size[k]), "fraction_in_clusters": _clean(c.fraction_in_clusters[k]),
-                "n_primary_bonds": int(c.n_primary_bonds[k]), "n_secondary_bonds": int(c.n_secondary_bonds[k]),
+                "n_primary_bonds": int(c.n_primary_bonds[k]) if dlvo[k] else None,
+                "n_secondary_bonds": int(c.n_secondary_bonds[k]) if dlvo[k] else None,
                 "fractal_dimension": _clean(c.fractal_dimension[k]),
                 "fractal_dimension_ensemble": _clean(c.fractal_dimension_ensemble[k]),
             })
-        self.frames = rows
+        self.rows = rows
 
     @property
     def final(self) -> dict | None:
-        return self.frames[-1] if self.frames else None
+        return self.rows[-1] if self.rows else None
 
     @property
     def t_c_s(self):
@@ -185,14 +212,17 @@ class DepositAnalysis:
             meta = {"dump": str(tr.path), "run_json": None if tr.run_json_path is None else str(tr.run_json_path),
                     "length_unit": tr.length_unit, "dt_s": tr.dt_s, "dimension": tr.dimension,
                     "periodic": [bool(x) for x in tr.periodic], "radius_column": tr.has_radius,
-                    "state_columns": list(tr.columns), "interaction": tr.interaction.to_dict()}
+                    "state_columns": list(tr.columns), "interaction": tr.interaction.to_dict(),
+                    "interaction_known": tr.interaction.known, "cathode": tr.has_cathode,
+                    "cathode_y_m": tr.cathode_y_m if tr.has_cathode else None}
         s = self.state.results if getattr(self.state, "_ran", False) else {}
         c = self.clusters.results if getattr(self.clusters, "_ran", False) else {}
         return _clean({
             **meta,
-            "n_frames": len(self.frames),
+            "n_frames": len(self.rows),
             "options": self.options,
-            "frames": self.frames,
+            "notes": self.notes,
+            "frames": self.rows,
             "final": self.final,
             "t_c_s": s.get("t_c_s"),
             "t_c_step": s.get("t_c_step"),
@@ -220,7 +250,7 @@ class DepositAnalysis:
                     w.writerow(["" if v is None else v for v in row])
             out.append(path)
 
-        write("frames.csv", FRAME_KEYS, ([fr.get(k) for k in FRAME_KEYS] for fr in self.frames))
+        write("frames.csv", FRAME_KEYS, ([fr.get(k) for k in FRAME_KEYS] for fr in self.rows))
         if getattr(self.profiles, "_ran", False) and self.profiles.n_frames:
             pr = self.profiles.results
             q = Profiles.QUANTITIES

@@ -66,8 +66,9 @@ class Profiles(FrameAnalysis):
     QUANTITIES = ("area_fraction", "local_density", "order_local", "order_global", "count", "coordination")
 
     def __init__(self, trajectory, bin_width_m: float | None = None, y_max_m: float | None = None,
-                 neighbors: str = "voronoi", settings: DepositSettings | None = None, every: int = 1):
-        super().__init__(trajectory)
+                 neighbors: str = "voronoi", settings: DepositSettings | None = None, every: int = 1,
+                 verbose: bool = False, **reader):
+        super().__init__(trajectory, verbose=verbose, **reader)
         if not (isinstance(every, (int, np.integer)) and every >= 1):
             raise InputError("every", every, "an integer >= 1 (keep every k-th frame's profiles)")
         self.every = int(every)

@@ -18,7 +18,11 @@ Criteria (:class:`StateCriteria`, thresholds stated here and in the docs):
   in the secondary minimum);
 - **stable**      otherwise (particles mutually repel; a suspension on its way to coagulation,
   0 < f_primary < 0.5, stays "stable" until t_c);
-- **undetermined** when the zone holds fewer than ``min_particles`` (5) particles.
+- **undetermined** when the zone holds fewer than ``min_particles`` (5) particles;
+- **unknown** when the DLVO interaction is unknown (a dump without run.json, scene or
+  parameters: ``Interaction.known`` False); fractions are then NaN and t_c is None.
+
+Without a cathode (no deposit) the zone is every particle.
 
 The coagulation transition time t_c is the time at which f_primary in the zone first reaches
 the same threshold (0.5), linearly interpolated between the last frame below it and the first
@@ -39,7 +43,7 @@ from .bonds import PRIMARY, SECONDARY, BondClassifier
 from .deposit import DepositSettings, find_deposit
 from .dump import Frame
 
-STATES = ("stable", "flocculated", "coagulated", "undetermined")
+STATES = ("stable", "flocculated", "coagulated", "undetermined", "unknown")
 
 
 @dataclass(frozen=True)
@@ -72,18 +76,23 @@ def zone_mask(frame: Frame, settings: DepositSettings = DepositSettings(), zone_
     """Particles of the suspension ahead of the deposit (see the module docstring)."""
     dep = find_deposit(frame, settings)
     mask = ~dep.mask
-    if zone_thickness_m is not None:
+    if zone_thickness_m is not None and frame.has_cathode:
         y = frame.positions_m[:, 1] - frame.cathode_y_m
         mask &= y <= dep.front_mean_m + zone_thickness_m
     return mask
 
 
+def dlvo_known(frame: Frame, classifier: BondClassifier) -> bool:
+    """Whether the bonds of ``frame`` can be judged: the interaction was given (not defaults)."""
+    return bool((classifier.interaction or frame.interaction).known)
+
+
 def bound_fractions(frame: Frame, classifier: BondClassifier, mask: np.ndarray):
-    """(f_primary, f_secondary, n) over ``mask`` (NaN fractions for an empty mask)."""
-    pk = classifier.classify(frame).particle_kind()[mask]
+    """(f_primary, f_secondary, n) over ``mask`` (NaN fractions for an empty mask or an unknown interaction)."""
     n = int(mask.sum())
-    if n == 0:
-        return float("nan"), float("nan"), 0
+    if n == 0 or not dlvo_known(frame, classifier):
+        return float("nan"), float("nan"), n
+    pk = classifier.classify(frame).particle_kind()[mask]
     return float(np.mean(pk == PRIMARY)), float(np.mean(pk == SECONDARY)), n
 
 
@@ -115,8 +124,9 @@ class SuspensionState(FrameAnalysis):
     """
 
     def __init__(self, trajectory, classifier: BondClassifier | None = None, criteria: StateCriteria | None = None,
-                 settings: DepositSettings | None = None, zone_thickness_m: float | None = None):
-        super().__init__(trajectory)
+                 settings: DepositSettings | None = None, zone_thickness_m: float | None = None,
+                 verbose: bool = False, **reader):
+        super().__init__(trajectory, verbose=verbose, **reader)
         if zone_thickness_m is not None and not (np.isfinite(zone_thickness_m) and zone_thickness_m > 0):
             raise InputError("zone_thickness_m", zone_thickness_m, "None or a length > 0 m")
         self.classifier = classifier or BondClassifier()
@@ -133,16 +143,17 @@ class SuspensionState(FrameAnalysis):
         fp, fs, n = bound_fractions(f, self.classifier, mask)
         fb = fp + fs if n else float("nan")
         self._rows.append((fp, fs, fb, n))
-        self._states.append(self.criteria.classify(fp, fs, n))
-        self._regimes.append(self.classifier.regime(f, mask))
+        known = dlvo_known(f, self.classifier)
+        self._states.append(self.criteria.classify(fp, fs, n) if known else "unknown")
+        self._regimes.append(self.classifier.regime(f, mask) if known else None)
 
     def _conclude(self):
         a = np.array(self._rows, dtype=float).reshape(-1, 4)
         r = self.results
         r.f_primary, r.f_secondary, r.f_bound = a[:, 0], a[:, 1], a[:, 2]
         r.n_zone = a[:, 3].astype(int)
-        r.state = list(self._states)
-        r.regime_dlvo = list(self._regimes)
+        r.state = np.asarray(self._states, dtype=object)
+        r.regime_dlvo = np.asarray(self._regimes, dtype=object)
         r.threshold = self.criteria.coagulated_fraction
         r.t_c_s, r.t_c_frame = coagulation_time(r.time_s, r.f_primary, r.threshold)
         step_c, _ = coagulation_time(r.step.astype(float), r.f_primary, r.threshold)
@@ -161,8 +172,8 @@ class CoagulationTime(FrameAnalysis):
 
     def __init__(self, trajectory, threshold: float = 0.5, population: str = "zone",
                  classifier: BondClassifier | None = None, settings: DepositSettings | None = None,
-                 zone_thickness_m: float | None = None):
-        super().__init__(trajectory)
+                 zone_thickness_m: float | None = None, verbose: bool = False, **reader):
+        super().__init__(trajectory, verbose=verbose, **reader)
         if not (np.isfinite(threshold) and 0.0 < threshold <= 1.0):
             raise InputError("threshold", threshold, "a fraction in (0, 1]")
         if population not in self.POPULATIONS:

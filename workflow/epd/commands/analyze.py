@@ -9,6 +9,11 @@ Examples::
 
 ``--json`` prints ``frames`` (per frame: time_s, packing_density, psi6, deposit_count, state, ...),
 ``final`` (the last frame) and ``t_c_s`` (null if not reached); several dumps give a JSON list.
+Nothing is guessed: without a run.json (or ``--scene``, or ``--zeta-mV`` with
+``--debye-length-nm``) the DLVO bonds, the state and t_c are ``unknown``; without a cathode (a
+periodic y boundary, or no run.json/scene naming one: ``--cathode ylo`` names the lower y
+boundary) there are no deposit metrics and packing and order cover all particles. Each such
+gap is one ``note:`` line on stderr saying what to pass.
 ``-o DIR`` writes frames.csv, profiles.csv, clusters.csv, particles.csv, bonds.csv and
 analysis.json (a sub-folder per dump when there are several). A truncated or corrupt dump is
 reported on stderr as ``<file>: frame <k>: <reason>``; the frames before it are still analysed and
@@ -27,6 +32,19 @@ from ..cli import UserError
 from ..errors import InputError
 
 _NEIGHBORS = ("voronoi", "voronoi-unweighted", "cutoff", "nearest")
+
+
+def _positive_int(option):
+    def conv(text):
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{option}: {text!r} is not allowed; an integer >= 1") from None
+        if v < 1:
+            raise argparse.ArgumentTypeError(f"{option}: {text!r} is not allowed; an integer >= 1")
+        return v
+
+    return conv
 
 
 def _positive(option):
@@ -70,6 +88,8 @@ def add_dump_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--zeta-mV", type=float, default=None, help="bulk zeta potential (mV) for the DLVO bonds")
     g.add_argument("--debye-length-nm", type=_positive("--debye-length-nm"), default=None,
                    help="bulk Debye length 1/kappa (nm) for the DLVO bonds")
+    g.add_argument("--cathode", choices=("ylo", "none"), default=None,
+                   help="the deposition electrode: the lower y boundary, or none (default: from run.json or --scene)")
 
 
 def register(subparsers) -> None:
@@ -101,7 +121,7 @@ def register(subparsers) -> None:
                    help="y-profile bin width (default: one mean diameter)")
     g.add_argument("--start", type=int, default=None, help="first frame (Python slice)")
     g.add_argument("--stop", type=int, default=None, help="stop frame (Python slice)")
-    g.add_argument("--step", type=int, default=None, help="frame step (Python slice)")
+    g.add_argument("--step", type=_positive_int("--step"), default=None, help="frame step (Python slice)")
     p.add_argument("--json", action="store_true", help="print JSON (frames, final, t_c_s)")
     p.add_argument("-o", "--output", metavar="DIR", default=None, help="write CSV tables and analysis.json here")
     p.set_defaults(func=run)
@@ -116,7 +136,7 @@ def _scene_meta(scene: str) -> dict:
     deck = build_deck(sc)
     inter = deck.interaction() if callable(getattr(deck, "interaction", None)) else getattr(deck, "interaction", None)
     meta = {"lammps_units": "micro", "dt_s": float(deck.dt_s), "interaction": dict(inter or {}),
-            "_source": f"scene {sc.name}"}
+            "_source": f"scene {sc.name}", "scene": sc.to_dict()}
     dim = (sc.to_dict().get("domain") or {}).get("dimension")
     if dim is not None:
         meta["dimension"] = int(dim)
@@ -150,15 +170,55 @@ def trajectory_from_args(args, path):
         inter["kappa_per_m"] = 1.0 / (args.debye_length_nm * 1e-9)
     if not Path(path).is_file():
         raise UserError(f"DUMP: {str(path)!r} is not allowed; an existing LAMMPS dump file")
-    return DumpTrajectory(path, run_json=run_json, length_unit=args.length_unit, dt_s=args.dt_s,
+    traj = DumpTrajectory(path, run_json=run_json, length_unit=args.length_unit, dt_s=args.dt_s,
                           radius_m=None if args.radius_nm is None else args.radius_nm * 1e-9,
-                          dimension=args.dimension, interaction=inter or None)
+                          dimension=args.dimension, interaction=inter or None, cathode=args.cathode)
+    if traj.n_frames == 0:  # not one readable frame: the file is not a dump we can read (bad input)
+        reason = traj.error.reason if traj.error is not None else "no frame"
+        raise UserError(f"DUMP: {str(path)!r} is not allowed; a LAMMPS text dump (frame 0: {_short(reason)})")
+    return traj
+
+
+def _short(text: str, n: int = 80) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= n else text[: n - 3] + "..."
+
+
+def print_notes(command: str, traj) -> None:
+    """The trajectory's notes (what is unknown and what to pass), one line each on stderr."""
+    for note in getattr(traj, "notes", ()):
+        print(f"epd {command}: note: {traj.path}: {note}", file=sys.stderr)
+
+
+def check_output_folder(option: str, folder) -> Path:
+    """``folder`` can be created or written: not a file or device, a writable ancestor (UserError)."""
+    import os
+
+    p = Path(folder)
+    if p.exists() and not p.is_dir():
+        raise UserError(f"{option}: {str(p)!r} is not allowed; a folder (it is {'a file' if p.is_file() else 'not a folder'})")
+    anc = p
+    while not anc.exists():
+        anc = anc.parent
+    if not anc.is_dir():
+        raise UserError(f"{option}: {str(p)!r} is not allowed; a folder path ({str(anc)!r} is not a folder)")
+    if not os.access(anc, os.W_OK | os.X_OK):
+        raise UserError(f"{option}: {str(p)!r} is not allowed; a writable folder ({str(anc)!r} is read-only)")
+    return p
+
+
+def check_frame_range(args, n_frames: int, path) -> None:
+    if args.start is not None and args.stop is not None and 0 <= args.stop < args.start:
+        raise UserError(f"--start: {args.start} is not allowed; <= --stop ({args.stop})")
+    if not range(n_frames)[slice(args.start, args.stop, args.step)]:
+        raise UserError(f"--start/--stop: {args.start}:{args.stop} is not allowed; a range with frames of "
+                        f"{path} (0..{n_frames - 1})")
 
 
 def _analysis(args, traj):
     from ..analysis import BondClassifier, DepositAnalysis, DepositSettings, Region, StateCriteria
 
-    selection = "band"
+    selection = None
     if args.region_um:
         try:
             r = Region.parse(args.region_um)
@@ -189,12 +249,13 @@ def _fmt(v, spec):
 def _print_text(a) -> None:
     d = a.to_dict()
     print(f"{d.get('dump')}: {d['n_frames']} frames, dimension {d.get('dimension')}, "
-          f"length unit {d.get('length_unit')}, dt {d.get('dt_s')} s, interaction from {d['interaction']['source']}")
+          f"length unit {d.get('length_unit')}, dt {d.get('dt_s')} s, interaction from {d['interaction']['source']}, "
+          + (f"cathode at y = {d['cathode_y_m']:g} m" if d.get("cathode") else "no cathode"))
     order = "psi6" if d.get("dimension", 2) == 2 else "q6"
     print(f"  {'frame':>5} {'time (s)':>10} {'deposit':>7} {'packing':>8} {order:>6} {'coord':>5} "
           f"{'f_prim':>6} {'f_sec':>6} {'clusters':>8}  state")
     for f in d["frames"]:
-        print(f"  {f['frame']:5d} {_fmt(f['time_s'], '10.4g')} {f['deposit_count']:7d} "
+        print(f"  {f['frame']:5d} {_fmt(f['time_s'], '10.4g')} {_fmt(f['deposit_count'], '7d')} "
               f"{_fmt(f['packing_density'], '8.4f')} {_fmt(f[order], '6.3f')} {_fmt(f['coordination_mean'], '5.2f')} "
               f"{_fmt(f['f_primary'], '6.3f')} {_fmt(f['f_secondary'], '6.3f')} {f['n_clusters']:8d}  {f['state']}")
     tc = d["t_c_s"]
@@ -203,11 +264,17 @@ def _print_text(a) -> None:
 
 
 def run(args) -> int:
+    if args.output:
+        check_output_folder("-o", args.output)
     try:
         trajs = [trajectory_from_args(args, p) for p in args.dumps]
+        for p, t in zip(args.dumps, trajs):
+            check_frame_range(args, len(t), p)
         analyses = [_analysis(args, t) for t in trajs]
     except InputError as exc:
         raise UserError(str(exc)) from None
+    for t in trajs:
+        print_notes("analyze", t)
     failed = False
     outputs = []
     used = set()
@@ -217,8 +284,10 @@ def run(args) -> int:
         except InputError as exc:
             raise UserError(f"{path}: {exc}") from None
         if a.error is not None:
+            if not len(a.rows):  # not one frame analysed: bad input (e.g. NaN coordinates in frame 0)
+                raise UserError(f"DUMP: {str(path)!r} is not allowed; readable frames ({_short(a.error)})")
             failed = True
-            print(f"epd analyze: error: {a.error} (the {len(a.frames)} frames before it were analysed)",
+            print(f"epd analyze: error: {a.error} (the {len(a.rows)} frames before it were analysed)",
                   file=sys.stderr)
         if args.output:
             out = Path(args.output)
@@ -230,7 +299,10 @@ def run(args) -> int:
                     k += 1
                 used.add(name)
                 out = out / name
-            a.write_tables(out)
+            try:
+                a.write_tables(out)
+            except OSError as exc:
+                raise UserError(f"-o: {str(out)!r} is not allowed; a writable folder ({exc.strerror or exc})") from None
         outputs.append(a)
     if args.json:
         docs = [a.to_dict() for a in outputs]

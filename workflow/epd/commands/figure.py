@@ -18,7 +18,8 @@ from pathlib import Path
 
 from ..cli import UserError
 from ..errors import InputError
-from .analyze import _positive, add_dump_options, trajectory_from_args
+from ..plotting.common import check_output_file
+from .analyze import _positive, add_dump_options, print_notes, trajectory_from_args
 
 
 def _out(p, formats=".png or .pdf"):
@@ -149,8 +150,8 @@ def _timeseries(args):
 
     a = DepositAnalysis(trajectory_from_args(args, args.dump)).run(on_error="keep")
     if a.error is not None:
-        print(f"epd figure: error: {a.error} (drawing the {len(a.frames)} frames before it)", file=sys.stderr)
-    if not a.frames:
+        print(f"epd figure: error: {a.error} (drawing the {len(a.rows)} frames before it)", file=sys.stderr)
+    if not a.rows:
         raise UserError(f"{args.dump}: no readable frame")
     plot_timeseries(a, args.output, title=str(args.dump))
     return args.output, a.error
@@ -170,6 +171,7 @@ def run(args) -> int:
     handlers = {"zeta": _zeta, "ph": _ph, "snapshot": _snapshot, "profiles": _profiles,
                 "timeseries": _timeseries, "animation": _animation}
     try:
+        check_output_file(args.output, (".gif",) if args.kind == "animation" else (".png", ".pdf"))
         out = handlers[args.kind](args)
     except InputError as exc:
         raise UserError(str(exc)) from None

@@ -12,7 +12,7 @@ import numpy as np
 from PIL import Image
 
 from ..errors import InputError
-from .common import check_path, new_figure
+from .common import atomic_write, check_path, new_figure
 from .snapshot import draw_frame
 
 
@@ -48,6 +48,6 @@ def animate(trajectory, path, coloring: str = "deposit", max_frames: int = 150, 
         pictures.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=256))
     if not pictures:
         raise InputError("dump", str(getattr(trajectory, "path", "")), f"at least one readable frame ({error})")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    pictures[0].save(path, save_all=True, append_images=pictures[1:], duration=int(1000 / fps), loop=0)
+    atomic_write(path, lambda tmp: pictures[0].save(tmp, format="GIF", save_all=True, append_images=pictures[1:],
+                                                    duration=int(1000 / fps), loop=0))
     return path, len(pictures), error

@@ -14,6 +14,7 @@ from matplotlib.backends.backend_pdf import FigureCanvasPdf
 from matplotlib.figure import Figure
 
 from ..errors import InputError
+from .common import atomic_write
 from ..physics.electrochem import CathodeConditions, local_state, nernst_layer_thickness_m
 
 FORMATS = {".png": FigureCanvasAgg, ".pdf": FigureCanvasPdf}
@@ -64,6 +65,4 @@ def plot_ph_profiles(
     ax.grid(True, lw=0.3, alpha=0.5)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    return path
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, format=path.suffix.lower()[1:]))

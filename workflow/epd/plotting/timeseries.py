@@ -13,7 +13,7 @@ def _series(frames, key):
 
 def plot_timeseries(analysis, path, title: str | None = None):
     """Packing density and psi6 (Q6), bound fractions of the zone with t_c, and the deposit size."""
-    frames = analysis.frames
+    frames = analysis.rows
     t = _series(frames, "time_s")
     use_time = np.isfinite(t).all() and len(t) > 0
     x = t if use_time else np.array([f["frame"] for f in frames], dtype=float)
