@@ -34,19 +34,6 @@ from ..errors import InputError
 _NEIGHBORS = ("voronoi", "voronoi-unweighted", "cutoff", "nearest")
 
 
-def _positive_int(option):
-    def conv(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{option}: {text!r} is not allowed; an integer >= 1") from None
-        if v < 1:
-            raise argparse.ArgumentTypeError(f"{option}: {text!r} is not allowed; an integer >= 1")
-        return v
-
-    return conv
-
-
 def _positive(option):
     def conv(text):
         try:
@@ -121,7 +108,7 @@ def register(subparsers) -> None:
                    help="y-profile bin width (default: one mean diameter)")
     g.add_argument("--start", type=int, default=None, help="first frame (Python slice)")
     g.add_argument("--stop", type=int, default=None, help="stop frame (Python slice)")
-    g.add_argument("--step", type=_positive_int("--step"), default=None, help="frame step (Python slice)")
+    g.add_argument("--step", type=int, default=None, help="frame step >= 1 (Python slice)")
     p.add_argument("--json", action="store_true", help="print JSON (frames, final, t_c_s)")
     p.add_argument("-o", "--output", metavar="DIR", default=None, help="write CSV tables and analysis.json here")
     p.set_defaults(func=run)
@@ -145,7 +132,7 @@ def _scene_meta(scene: str) -> dict:
 
 def trajectory_from_args(args, path):
     """A DumpTrajectory for ``path`` from the shared dump options (UserError on bad input)."""
-    from ..analysis.dump import DumpTrajectory, find_run_json
+    from ..analysis.dump import DumpFrameError, DumpTrajectory, find_run_json
 
     run_json = None
     if args.no_run_json:
@@ -176,6 +163,10 @@ def trajectory_from_args(args, path):
     if traj.n_frames == 0:  # not one readable frame: the file is not a dump we can read (bad input)
         reason = traj.error.reason if traj.error is not None else "no frame"
         raise UserError(f"DUMP: {str(path)!r} is not allowed; a LAMMPS text dump (frame 0: {_short(reason)})")
+    try:
+        traj.read(0)  # a frame 0 that does not parse (e.g. NaN coordinates) is bad input, found before any work
+    except DumpFrameError as exc:
+        raise UserError(f"DUMP: {str(path)!r} is not allowed; a LAMMPS text dump (frame 0: {_short(exc.reason)})") from None
     return traj
 
 
@@ -204,10 +195,17 @@ def check_output_folder(option: str, folder) -> Path:
         raise UserError(f"{option}: {str(p)!r} is not allowed; a folder path ({str(anc)!r} is not a folder)")
     if not os.access(anc, os.W_OK | os.X_OK):
         raise UserError(f"{option}: {str(p)!r} is not allowed; a writable folder ({str(anc)!r} is read-only)")
+    try:  # a read-only file system or a virtual one (/proc, /sys) refuses here, before any work
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"{option}: {str(p)!r} is not allowed; a folder that can be created "
+                        f"({exc.strerror or exc})") from None
     return p
 
 
 def check_frame_range(args, n_frames: int, path) -> None:
+    if args.step is not None and args.step < 1:
+        raise UserError(f"--step: {args.step} is not allowed; an integer >= 1 (every step-th frame)")
     if args.start is not None and args.stop is not None and 0 <= args.stop < args.start:
         raise UserError(f"--start: {args.start} is not allowed; <= --stop ({args.stop})")
     if not range(n_frames)[slice(args.start, args.stop, args.step)]:
@@ -264,8 +262,6 @@ def _print_text(a) -> None:
 
 
 def run(args) -> int:
-    if args.output:
-        check_output_folder("-o", args.output)
     try:
         trajs = [trajectory_from_args(args, p) for p in args.dumps]
         for p, t in zip(args.dumps, trajs):
@@ -273,6 +269,8 @@ def run(args) -> int:
         analyses = [_analysis(args, t) for t in trajs]
     except InputError as exc:
         raise UserError(str(exc)) from None
+    if args.output:
+        check_output_folder("-o", args.output)
     for t in trajs:
         print_notes("analyze", t)
     failed = False

@@ -1,0 +1,33 @@
+"""``epd demo`` (the README's ``make demo``) prints the headline numbers of a real run: the packing
+density and psi6 of the deposit and the state ahead of it, and draws the deposit."""
+
+import json
+import re
+
+from epd.cli import main
+
+NUM = r"([0-9]+\.[0-9]+)"
+
+
+def test_demo_prints_numeric_packing_psi6_and_state(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert main(["demo", "-o", str(out), "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    phi = re.search(rf"deposit packing density {NUM} \(area fraction of its band, (\d+) particles\)", text)
+    psi = re.search(rf"deposit psi6 {NUM}", text)
+    state = re.search(r"suspension ahead of the deposit: (\w+)", text)
+    assert phi and psi and state, text
+    final = json.loads((out / "analysis" / "analysis.json").read_text())["final"]
+    # the printed numbers are the analysis' (and physical: a dense, ordered deposit of a stable suspension)
+    assert float(phi.group(1)) == round(final["packing_density"], 3) and int(phi.group(2)) == final["n_band"] >= 20
+    assert float(psi.group(1)) == round(final["psi6"], 3)
+    assert state.group(1) == final["state"] == "stable"
+    assert 0.6 < final["packing_density"] < 0.91 and final["psi6"] > 0.7
+    assert re.search(r"after 1 s: \d+ of 140 particles in the deposit", text)
+    assert (out / "deposit.png").stat().st_size > 10_000
+    # a second demo into the same folder analyses the completed run again and never overwrites it
+    before = (out / "run" / "dump.lammpstrj").stat().st_mtime_ns
+    assert main(["demo", "-o", str(out), "--no-progress"]) == 0
+    again = capsys.readouterr().out
+    assert "holds a completed run of this deck" in again and phi.group(0) in again
+    assert (out / "run" / "dump.lammpstrj").stat().st_mtime_ns == before
