@@ -9,7 +9,7 @@ from epd.cli import main
 NUM = r"([0-9]+\.[0-9]+)"
 
 
-def test_demo_prints_numeric_packing_psi6_and_state(tmp_path, capsys):
+def test_demo_prints_numeric_packing_psi6_and_state(repo_root, tmp_path, capsys):
     out = tmp_path / "demo"
     assert main(["demo", "-o", str(out), "--no-progress"]) == 0
     text = capsys.readouterr().out
@@ -25,6 +25,11 @@ def test_demo_prints_numeric_packing_psi6_and_state(tmp_path, capsys):
     assert 0.6 < final["packing_density"] < 0.91 and final["psi6"] > 0.7
     assert re.search(r"after 1 s: \d+ of 140 particles in the deposit", text)
     assert (out / "deposit.png").stat().st_size > 10_000
+    # the README quotes the demo's headline: it must be what the demo prints (rerun and paste when it changes)
+    readme = (repo_root / "README.md").read_text()
+    for line in text.splitlines():
+        if line.startswith(("  after 1 s:", "  deposit packing density", "  deposit psi6", "  suspension ahead")):
+            assert line in readme, f"README.md does not quote the demo's line {line!r}"
     # a second demo into the same folder analyses the completed run again and never overwrites it
     before = (out / "run" / "dump.lammpstrj").stat().st_mtime_ns
     assert main(["demo", "-o", str(out), "--no-progress"]) == 0

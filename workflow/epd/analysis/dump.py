@@ -43,11 +43,13 @@ from ..constants import (
     ZRO2_HAMAKER,
     ZRO2_RADIUS,
 )
+from .. import lammps_units as U
 from ..errors import InputError
 
-LENGTH_UNITS_M = {"m": 1.0, "um": 1e-6, "nm": 1e-9, "A": 1e-10}
+# our runs' length unit is the deck's (epd.lammps_units: units micro, um); the others are for foreign dumps
+LENGTH_UNITS_M = {"m": 1.0, "um": U.LENGTH, "nm": 1e-9, "A": 1e-10}
 # LAMMPS unit styles -> length unit of their dumps (only those a run.json may name)
-_LAMMPS_STYLE_LENGTH = {"micro": "um", "si": "m", "nano": "nm", "real": "A", "metal": "A"}
+_LAMMPS_STYLE_LENGTH = {U.UNITS: "um", "si": "m", "nano": "nm", "real": "A", "metal": "A"}
 
 #: per-atom state columns of the run-output contract (SI), read when present
 STATE_COLUMNS = ("d_pH", "d_zeta_V", "d_kappa_per_m")

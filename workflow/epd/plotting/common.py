@@ -42,6 +42,11 @@ def check_output_file(path, formats=tuple(CANVASES)) -> Path:
         raise InputError("output", str(path), f"a path in a folder ({str(anc)!r} is a file)")
     if not os.access(anc, os.W_OK | os.X_OK):
         raise InputError("output", str(path), f"a path in a writable folder ({str(anc)!r} is read-only)")
+    if anc != path.parent:  # a folder that cannot be created (read-only or virtual file system): say so now
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError("output", str(path), f"a path in a folder that can be created ({exc.strerror})") from None
     return path
 
 
@@ -51,9 +56,9 @@ def atomic_write(path, write) -> Path:
     import os
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}{path.suffix}")
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
         write(tmp)
         os.replace(tmp, path)
     except OSError as exc:
