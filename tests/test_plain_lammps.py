@@ -37,10 +37,10 @@ def test_consistent_force_moves_only_round_off_and_extrema():
     assert lammps_flags(r[:200], e[:200], f[:200]) > 10 and lammps_flags(r[590:610], e[590:610], f[590:610]) == 1
     g = consistent_force(r, e, f)
     assert lammps_flags(r, e, g) == 0
-    assert np.max(np.abs(g - f) / np.abs(f)) < 1e-4
+    assert np.max(np.abs(g - f) / np.abs(f)) < 1e-3
     # a force that does not match its energy is left alone (LAMMPS should warn about it)
     bad = f.copy()
-    bad[400] *= 1.01
+    bad[400] *= 1.01  # 1 %: beyond CONSISTENCY_MAX_REL
     assert consistent_force(r, e, bad)[400] == bad[400]
 
 

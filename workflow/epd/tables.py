@@ -157,8 +157,9 @@ def aligned_inner(r_inner: float, r_cut: float, n: int, r_align: float | None) -
     return float(np.sqrt(max(r_align**2 - m * delta, 0.0)))
 
 
-#: largest relative change of a knot's force that :func:`consistent_force` makes (round-off and force extrema)
-CONSISTENCY_MAX_REL = 1e-4
+#: largest relative change of a knot's force that :func:`consistent_force` makes (round-off, force extrema);
+#: the table error is measured after it, so N still meets numerics.table_tolerance
+CONSISTENCY_MAX_REL = 1e-3
 
 
 def consistent_force(r, energy, force) -> np.ndarray:

@@ -288,6 +288,8 @@ class DepositAnalysis(AnalysisGroup):
         labels = self.clusters.results.last_labels
         bonds = self.clusters.results.last_bonds
         strongest = bonds.particle_kind() if bonds is not None else np.zeros(f.n, int)
+        by = self.clusters.results.bonded_by
+        dlvo = bool(len(by)) and by[-1] == "dlvo"
         oname = "psi6_abs" if d == 2 else "q6"
         omag = np.abs(order) if d == 2 else order
         header = ["id", "type", "x_m", "y_m"] + (["z_m"] if d == 3 else []) + [
@@ -300,7 +302,7 @@ class DepositAnalysis(AnalysisGroup):
                     float(f.radii_m[n]), int(dep[n]), int(band[n]), _clean(loc[n]), _clean(omag[n])]
                 if d == 2:
                     row += [_clean(order[n].real), _clean(order[n].imag)]
-                row += [int(z[n]), KIND_NAMES[int(strongest[n])], int(labels[n])]
+                row += [int(z[n]), KIND_NAMES[int(strongest[n])] if dlvo else "unknown", int(labels[n])]
                 yield row
 
         return "particles.csv", header, rows()

@@ -82,6 +82,12 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def _traj(args, path):
+    traj = trajectory_from_args(args, path)
+    print_notes("figure", traj)
+    return traj
+
+
 def _frame_of(traj, k: int):
     n = len(traj)
     if n == 0:
@@ -121,7 +127,7 @@ def _ph(args):
 def _snapshot(args):
     from ..plotting.snapshot import plot_snapshots
 
-    frames = [_frame_of(trajectory_from_args(args, d), args.frame) for d in args.dumps]
+    frames = [_frame_of(_traj(args, d), args.frame) for d in args.dumps]
     if args.titles and len(args.titles) != len(frames):
         raise UserError(f"--titles: {len(args.titles)} titles are not allowed; one per dump ({len(frames)})")
     titles = args.titles or [Path(d).parent.name or Path(d).name for d in args.dumps]
@@ -132,7 +138,7 @@ def _profiles(args):
     from ..analysis import Profiles
     from ..plotting.profiles import plot_profiles
 
-    traj = trajectory_from_args(args, args.dump)
+    traj = _traj(args, args.dump)
     prof = Profiles(traj, None if args.bin_width_um is None else args.bin_width_um * 1e-6)
     n = len(traj)
     k = args.frame if args.frame >= 0 else n + args.frame
@@ -148,7 +154,7 @@ def _timeseries(args):
     from ..analysis import DepositAnalysis
     from ..plotting.timeseries import plot_timeseries
 
-    a = DepositAnalysis(trajectory_from_args(args, args.dump)).run(on_error="keep")
+    a = DepositAnalysis(_traj(args, args.dump)).run(on_error="keep")
     if a.error is not None:
         print(f"epd figure: error: {a.error} (drawing the {len(a.rows)} frames before it)", file=sys.stderr)
     if not a.rows:
@@ -160,7 +166,7 @@ def _timeseries(args):
 def _animation(args):
     from ..plotting.animation import animate
 
-    path, n, err = animate(trajectory_from_args(args, args.dump), args.output, args.color,
+    path, n, err = animate(_traj(args, args.dump), args.output, args.color,
                            max_frames=args.max_frames, fps=args.fps)
     if err is not None:
         print(f"epd figure: error: {err} (animated the {n} pictures before it)", file=sys.stderr)
