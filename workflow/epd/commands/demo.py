@@ -78,7 +78,7 @@ def run(args) -> int:
 
     run_dir = out / "run"
     print(f"\nRunning the default scene (80 particles, 1 s of current) into {run_dir} ...")
-    result = run_scene("default", run_dir, progress=not args.no_progress)
+    result = run_scene("default", run_dir, progress=not args.no_progress, overwrite=True)  # the demo owns run_dir
     analysis = DepositAnalysis(DumpTrajectory(run_dir / "dump.lammpstrj")).run()
     analysis.write_tables(out / "analysis")
     final = analysis.final

@@ -14,7 +14,7 @@ API
 
 The package
 -----------
-``driver`` (chunks, checks, restarts, signals), ``folder`` (ownership, lock, verified restarts, dump
+``session`` (one run or resume: claim, start, record), ``driver`` (chunks, checks, restarts, signals), ``folder`` (ownership, lock, verified restarts, dump
 surgery, absolute paths for LAMMPS), ``record`` (run.json, LAMMPS warnings), ``diagnosis`` (the likely
 cause of a failure), ``mpi`` (launcher detection, COMM_WORLD, ``--np`` re-launch). A failure (LAMMPS
 error, lost atoms, non-finite values, a handler exception, a full disk) becomes one
@@ -37,7 +37,8 @@ from pathlib import Path
 
 from ..contract import DECK_FILE, SCENE_FILE
 from ..errors import InputError
-from .driver import CHUNK_ATOM_STEPS, MAX_STEPS, RunResult, check_steps, chunk_ends, execute
+from .driver import CHUNK_ATOM_STEPS, MAX_STEPS, RunResult, check_steps, chunk_ends
+from .session import execute
 from .folder import last_restart, restart_files, truncate_dump
 from .mpi import detect_launch, launched_under_mpi, mpirun_command, world_comm
 

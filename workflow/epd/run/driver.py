@@ -1,7 +1,8 @@
-"""The chunk driver: a deck runs in ``run C`` chunks, checked after each, with restarts, signals and run.json.
+"""The chunk driver: a deck runs in ``run C`` chunks, checked after each, with restarts and signals.
 
-A run is :func:`execute`: prepare the folder on rank 0 (ownership, lock; epd.run.folder), start LAMMPS
-with the deck's setup (file names resolved to absolute paths), run the chunks, record (epd.run.record).
+:class:`Driver` holds one LAMMPS instance of a run (epd.run.session prepares the folder and records):
+it starts LAMMPS with the deck's setup (file names resolved to absolute paths), runs the chunks, checks
+them, writes restarts and the last dump frame, and turns failures into one-line errors.
 
 Chunk ends fall on multiples of ``deck.restart_every`` and of a chunk length of about 2e7 atom-steps (at
 most MAX_CHUNK_STEPS; deterministic, and chunking does not change the trajectory, see epd.callback
@@ -24,7 +25,6 @@ import signal
 import sys
 import threading
 import time
-import uuid
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,14 +32,12 @@ from pathlib import Path
 import numpy as np
 
 from ..callback import CallbackError, Dispatcher, property_atom_names
-from ..contract import DUMP_FILE, DUMP_ID, LOG_FILE, RESTART_DIR, RUN_JSON, SCENE_FILE, restart_name
-from ..errors import InputError, RunInterrupted, SimulationError, UserError, one_line, short
+from ..contract import DUMP_FILE, DUMP_ID, LOG_FILE, RESTART_DIR, RUN_JSON, restart_name
+from ..errors import InputError, RunInterrupted, SimulationError, one_line
 from ..lammps_runtime import new_lammps
 from . import record as rec
 from .diagnosis import INSTABILITY, diagnose, lammps_message
-from .folder import (MIN_FREE_BYTES, RunFolder, free_bytes, is_disk_full, lammps_path, resolve_paths,
-                     sha256_file, truncate_dump)
-from .mpi import world_comm
+from .folder import MIN_FREE_BYTES, RunFolder, free_bytes, lammps_path, resolve_paths, sha256_file
 
 CHUNK_ATOM_STEPS = 2e7  # target atom-steps per chunk (about 2 s at 1e7 atom-steps/s)
 MAX_CHUNK_STEPS = 100_000  # so that a stop request waits at most a few seconds even for tiny scenes
@@ -111,7 +109,7 @@ class _StopFlag:
         self._old.clear()
 
 
-class _Driver:
+class Driver:
     def __init__(self, deck, folder: RunFolder, *, comm, progress, chunk_steps, ghost_sync, resume):
         self.deck = deck
         self.run_folder = folder
@@ -433,240 +431,3 @@ def _progress_bar(enabled: bool, total: int, name: str):
 
     return tqdm(total=total, unit="step", unit_scale=True, file=sys.stderr, desc=name, dynamic_ncols=True,
                 mininterval=0.5)
-
-
-# -- run.json -----------------------------------------------------------------------------------
-
-
-def _base_json(driver: _Driver, old: dict) -> dict:
-    deck = driver.deck
-    scene = deck.scene
-    return {
-        "status": "running",
-        "run_id": driver.run_id,
-        "lammps_units": "micro",
-        "dimension": int(driver.lmp.extract_setting("dimension")),
-        "dt_s": driver.dt_s,
-        "seed": deck.seed,
-        "steps": driver.step,
-        "n_steps": int(deck.n_steps),
-        "simulated_time_s": driver.step * driver.dt_s,
-        "wall_time_s": 0.0,
-        "atom_steps_per_s": None,
-        "natoms": driver.natoms,
-        "scene_name": driver.name,
-        "scene_sha256": scene.sha256,
-        "scene": scene.to_dict(),
-        **rec.versions(),
-        "lammps_version": str(driver.lmp.version()),
-        "interaction": dict(deck.interaction) or None,
-        "dump_every": int(deck.dump_every),
-        "restart_every": int(deck.restart_every),
-        "thermo_every": int(deck.thermo_every),
-        "callback_every": deck.callback.every if deck.callback is not None else None,
-        "mpi_ranks": driver.nranks,
-        "dt_limit_s": rec.finite_or_none(deck.dt_limit_s),
-        "warnings": list(deck.warnings),
-        "table_report": dict(deck.table_report),
-        "files": sorted(deck.files),
-        "segments": list(old.get("segments", [])),
-        "restarts": dict(old.get("restarts", {})),
-        "last_restart": old.get("last_restart"),
-        "lammps_warnings": old.get("lammps_warnings") or {"count": 0, "messages": []},
-        "error": None,
-    }
-
-
-def _finish_json(driver: _Driver, seg: dict, result: RunResult | None, status: str, error: str | None,
-                 log_offset: int, signum: int = 0) -> None:
-    data = driver.data
-    warns = rec.lammps_warnings(driver.folder / LOG_FILE, log_offset)
-    data["lammps_warnings"] = rec.merge_warnings(data.get("lammps_warnings"), warns)
-    seg.update(end_step=driver.step if result is None else result.last_step, status=status,
-               wall_time_s=result.wall_time_s if result is not None else time.perf_counter() - seg.pop("_t0"),
-               lammps_warnings=sum(warns.values()))
-    seg.pop("_t0", None)
-    if result is not None:
-        seg["atom_steps_per_s"] = result.atom_steps_per_s
-        seg["callback"] = result.callback
-    data["segments"].append(seg)
-    done = [s for s in data["segments"] if s.get("status") in ("completed", "interrupted")]
-    wall = sum(s["wall_time_s"] for s in done)
-    atom_steps = sum(driver.natoms * (s["end_step"] - s["start_step"]) for s in done)
-    step = driver.last_restart[0] if driver.last_restart and status != "completed" else driver.step
-    data.update(
-        status=status, steps=step, simulated_time_s=step * driver.dt_s, wall_time_s=wall,
-        atom_steps_per_s=atom_steps / wall if wall > 0 else None,
-        last_restart=f"{RESTART_DIR}/{driver.last_restart[1].name}" if driver.last_restart else None,
-        error=error, failed_at_step=driver.fail_step if status == "failed" else None,
-        interrupted_at_step=driver.step if status == "interrupted" else None,
-        signal=signal.Signals(signum).name if signum else None,
-    )
-    driver.save_json()
-
-
-# -- a run --------------------------------------------------------------------------------------
-
-
-def _verified_restart(folder: RunFolder, record: dict) -> tuple[int, Path]:
-    """The latest restart of the run recorded in run.json whose size and sha256 match the record."""
-    where = short(str(folder.path))
-    run_id = record.get("run_id")
-    if not run_id:
-        raise UserError(f"--resume {where}: run.json has no run id (a run of an older epd): start a new run")
-    recorded = sorted(((int(v["step"]), name, v) for name, v in (record.get("restarts") or {}).items()
-                       if isinstance(v, dict) and name == restart_name(v.get("step", -1), run_id)), reverse=True)
-    present = [(s, n, v) for s, n, v in recorded if (folder.restart_dir / n).is_file()]
-    if not present:
-        raise InputError("--resume", str(folder.path), f"a run folder with restart files of run {run_id} in "
-                         f"{RESTART_DIR}/ (none is left)")
-    step, name, v = present[0]
-    path = folder.restart_dir / name
-    earlier = f"; remove it to resume from step {present[1][0]}" if len(present) > 1 else ""
-    size = path.stat().st_size
-    if size != int(v["bytes"]):
-        raise UserError(f"--resume {where}: {RESTART_DIR}/{name} is corrupted ({size} bytes, {v['bytes']} when "
-                        f"written){earlier}")
-    if sha256_file(path) != v["sha256"]:
-        raise UserError(f"--resume {where}: {RESTART_DIR}/{name} is corrupted (its sha256 differs from the one "
-                        f"recorded when it was written){earlier}")
-    return step, path
-
-
-def _prepare(deck, folder: RunFolder, *, steps, resume: bool, overwrite: bool):
-    """Rank 0: validate, lock and claim the folder; returns (run_id, restart, stop, old record, note)."""
-    if steps is not None:
-        steps = check_steps(steps)
-    n_steps = int(deck.n_steps)
-    if n_steps > MAX_STEPS:
-        raise InputError("process.duration_s", f"{n_steps} steps", f"at most {MAX_STEPS:.0e} steps of dt")
-    if resume:
-        if not (folder.path / RUN_JSON).is_file():
-            raise InputError("--resume", str(folder.path), f"a run folder written by `epd run` (with {RUN_JSON} "
-                             f"and restart files in {RESTART_DIR}/)")
-        folder.create()
-        folder.lock()
-        old = rec.read_json(folder.path / RUN_JSON)
-        restart = _verified_restart(folder, old)
-        stop = n_steps if steps is None else restart[0] + steps
-        if stop <= restart[0]:
-            raise InputError("--steps", steps, f"the run already reached step {restart[0]} of {n_steps}; "
-                             "pass --steps N to continue N more steps")
-        return old["run_id"], restart, stop, old, None
-    folder.create()
-    folder.lock()
-    note = folder.claim_new(overwrite, rec.read_json)
-    return uuid.uuid4().hex[:12], None, (n_steps if steps is None else steps), {}, note
-
-
-def _share(driver: _Driver, fn):
-    """Run ``fn`` on rank 0 and give its result (or its user-facing error) to every rank."""
-    out = err = None
-    if driver.rank == 0:
-        try:
-            out = fn()
-        except Exception as exc:  # noqa: BLE001 - every rank must leave with the error
-            err = exc
-    msg = driver.bcast(None if err is None else str(err))
-    if err is not None:
-        raise err
-    if msg is not None:
-        raise UserError(msg)
-    return driver.bcast(out)
-
-
-def execute(deck, folder, *, steps, progress, comm, chunk_steps, ghost_sync, resume, overwrite=False) -> RunResult:
-    if comm == "auto":
-        comm = world_comm()
-    rf = RunFolder(folder, option="--resume" if resume else "-o")
-    driver = _Driver(deck, rf, comm=comm, progress=progress, chunk_steps=chunk_steps, ghost_sync=ghost_sync,
-                     resume=resume)
-    try:
-        prepared = _share(driver, lambda: _prepare(deck, rf, steps=steps, resume=resume, overwrite=overwrite))
-        run_id, restart, stop, old, note = prepared
-        if note and driver.rank == 0:
-            print(f"epd run: {note}", file=sys.stderr)
-        driver.run_id = run_id
-        return _run(driver, restart, stop, old)
-    finally:
-        driver.close()
-        if driver.rank == 0:
-            rf.release_reserve()
-            rf.unlock()
-
-
-def _run(driver: _Driver, restart, stop: int, old: dict) -> RunResult:
-    deck, folder = driver.deck, driver.folder
-    log_offset = 0
-    try:
-        if driver.rank == 0:
-            (folder / RESTART_DIR).mkdir(exist_ok=True)
-            driver.run_folder.make_reserve()
-            if restart is None:
-                deck.write(folder)
-                _write_scene_yaml(deck.scene, folder / SCENE_FILE)
-            else:
-                truncate_dump(folder / DUMP_FILE, restart[0])
-                with contextlib.suppress(OSError):
-                    log_offset = (folder / LOG_FILE).stat().st_size
-    except OSError as exc:
-        raise SimulationError(f"scene {driver.name!r}: cannot write the run folder {folder}: "
-                              f"{exc.strerror or exc}") from None
-    driver.barrier()
-    driver.last_restart = restart
-    driver.start_lammps(restart)
-    limit = rec.finite_or_none(deck.dt_limit_s)
-    seg: dict = {}
-    if driver.rank == 0:
-        if limit is not None and driver.dt_s > limit and "UNSTABLE TIME STEP" not in " ".join(deck.warnings):
-            print(f"epd run: warning: scene {driver.name!r}: dt = {driver.dt_s:.3g} s is above the stability "
-                  f"limit {limit:.3g} s of the stiffest interaction (forced through); watch for a failure",
-                  file=sys.stderr)
-        for w in deck.warnings:
-            print(f"epd run: warning: scene {driver.name!r}: {w}", file=sys.stderr)
-        driver.data = _base_json(driver, old)
-        seg = {"start_step": driver.step, "end_step": None, "mpi_ranks": driver.nranks,
-               "resumed_from": f"{RESTART_DIR}/{restart[1].name}" if restart else None, "_t0": time.perf_counter()}
-        driver.data["segments"].append({k: v for k, v in seg.items() if k != "_t0"} | {"status": "running"})
-        driver.save_json()
-        driver.data["segments"].pop()
-    result = None
-    status, error, signum = "failed", None, 0
-    try:
-        result = driver.run_steps(stop)
-        status = "completed"
-        return result
-    except RunInterrupted as exc:
-        status, signum = "interrupted", exc.signum
-        raise
-    except SimulationError as exc:
-        error = str(exc)
-        raise
-    except OSError as exc:
-        err = driver.disk_error(driver.step, f"writing the run folder failed: {exc.strerror or exc}") \
-            if is_disk_full(exc) or isinstance(exc, PermissionError) else None
-        error = str(err or exc)
-        if err is not None:
-            raise err from None
-        raise
-    except KeyboardInterrupt:
-        status, error = "interrupted", "KeyboardInterrupt outside the signal handler"
-        raise
-    except Exception as exc:
-        error = one_line(f"{type(exc).__name__}: {exc}")
-        raise
-    finally:
-        if driver.rank == 0 and driver.data:
-            with contextlib.suppress(OSError):  # nothing more to do when not even run.json can be written
-                _finish_json(driver, seg, result, status, error, log_offset, signum)
-        if driver.rank == 0 and result is not None:
-            n = driver.data["lammps_warnings"]["count"]
-            if n:
-                print(f"epd run: {n} LAMMPS warning(s) in log.lammps, summarised in run.json lammps_warnings",
-                      file=sys.stderr)
-
-
-def _write_scene_yaml(scene, path: Path) -> None:
-    import yaml
-
-    path.write_text(yaml.safe_dump(scene.to_dict(), sort_keys=False))

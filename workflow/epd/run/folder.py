@@ -196,7 +196,10 @@ class RunFolder:
         if not entries:
             return None
         old = read_json(self.path / RUN_JSON) if (self.path / RUN_JSON).exists() else {}
-        what = (f"holds run {old.get('run_id') or '?'} ({old.get('status', 'unknown')} at step {old.get('steps')})"
+        status = old.get("status", "unknown")
+        if status == "running":  # we hold the lock, so that run is gone without a word (killed, power cut)
+            status = "killed while running"
+        what = (f"holds run {old.get('run_id') or '?'} ({status} at step {old.get('steps')})"
                 if old else f"is not empty ({len(entries)} entries)")
         if not overwrite:
             hint = (f"continue it with `epd run --resume {short(str(self.path))}`, or " if old else "")

@@ -20,12 +20,15 @@ import json
 import math
 import os
 import re
+import signal
+import time
 from collections import Counter
 from pathlib import Path
 
 import numpy as np
 
 from .. import __version__
+from ..contract import LOG_FILE, RESTART_DIR
 
 MAX_WARNING_KINDS = 20
 
@@ -104,3 +107,73 @@ def merge_warnings(old: dict | None, new: Counter) -> dict:
     total = int((old or {}).get("count", 0)) + sum(new.values())
     return {"count": total,
             "messages": [{"message": m, "count": c} for m, c in counts.most_common(MAX_WARNING_KINDS)]}
+
+
+# -- the record of a driver (epd.run.driver.Driver) ------------------------------------------
+
+
+def base_json(driver, old: dict) -> dict:
+    deck = driver.deck
+    scene = deck.scene
+    return {
+        "status": "running",
+        "run_id": driver.run_id,
+        "lammps_units": "micro",
+        "dimension": int(driver.lmp.extract_setting("dimension")),
+        "dt_s": driver.dt_s,
+        "seed": deck.seed,
+        "steps": driver.step,
+        "n_steps": int(deck.n_steps),
+        "simulated_time_s": driver.step * driver.dt_s,
+        "wall_time_s": 0.0,
+        "atom_steps_per_s": None,
+        "natoms": driver.natoms,
+        "scene_name": driver.name,
+        "scene_sha256": scene.sha256,
+        "scene": scene.to_dict(),
+        **versions(),
+        "lammps_version": str(driver.lmp.version()),
+        "interaction": dict(deck.interaction) or None,
+        "dump_every": int(deck.dump_every),
+        "restart_every": int(deck.restart_every),
+        "thermo_every": int(deck.thermo_every),
+        "callback_every": deck.callback.every if deck.callback is not None else None,
+        "mpi_ranks": driver.nranks,
+        "dt_limit_s": finite_or_none(deck.dt_limit_s),
+        "warnings": list(deck.warnings),
+        "table_report": dict(deck.table_report),
+        "files": sorted(deck.files),
+        "segments": list(old.get("segments", [])),
+        "restarts": dict(old.get("restarts", {})),
+        "last_restart": old.get("last_restart"),
+        "lammps_warnings": old.get("lammps_warnings") or {"count": 0, "messages": []},
+        "error": None,
+    }
+
+
+def finish_json(driver, seg: dict, result, status: str, error: str | None,
+                 log_offset: int, signum: int = 0) -> None:
+    data = driver.data
+    warns = lammps_warnings(driver.folder / LOG_FILE, log_offset)
+    data["lammps_warnings"] = merge_warnings(data.get("lammps_warnings"), warns)
+    seg.update(end_step=driver.step if result is None else result.last_step, status=status,
+               wall_time_s=result.wall_time_s if result is not None else time.perf_counter() - seg.pop("_t0"),
+               lammps_warnings=sum(warns.values()))
+    seg.pop("_t0", None)
+    if result is not None:
+        seg["atom_steps_per_s"] = result.atom_steps_per_s
+        seg["callback"] = result.callback
+    data["segments"].append(seg)
+    done = [s for s in data["segments"] if s.get("status") in ("completed", "interrupted")]
+    wall = sum(s["wall_time_s"] for s in done)
+    atom_steps = sum(driver.natoms * (s["end_step"] - s["start_step"]) for s in done)
+    step = driver.last_restart[0] if driver.last_restart and status != "completed" else driver.step
+    data.update(
+        status=status, steps=step, simulated_time_s=step * driver.dt_s, wall_time_s=wall,
+        atom_steps_per_s=atom_steps / wall if wall > 0 else None,
+        last_restart=f"{RESTART_DIR}/{driver.last_restart[1].name}" if driver.last_restart else None,
+        error=error, failed_at_step=driver.fail_step if status == "failed" else None,
+        interrupted_at_step=driver.step if status == "interrupted" else None,
+        signal=signal.Signals(signum).name if signum else None,
+    )
+    driver.save_json()

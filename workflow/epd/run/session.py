@@ -1,0 +1,188 @@
+"""One ``epd run`` / ``--resume``: validate and claim the folder on rank 0, start the driver, keep run.json true.
+
+:func:`execute` is what :func:`epd.run.run_deck` and :func:`epd.run.resume_deck` call. Rank 0 checks
+the step counts, creates and locks the folder, claims it for a new run (or finds the verified restart of
+the run to resume) and every rank leaves with the same error when that fails. Then the deck files are
+written (new run) or the dump is cut back to the restart (resume), LAMMPS starts, the chunks run, and
+whatever ends the run (completion, a failure, a signal, a full disk, any exception) is recorded in
+run.json before the lock is released.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+import time
+import uuid
+from pathlib import Path
+
+from ..contract import DUMP_FILE, LOG_FILE, RESTART_DIR, RUN_JSON, SCENE_FILE, restart_name
+from ..errors import InputError, RunInterrupted, SimulationError, UserError, one_line, short
+from . import record as rec
+from .driver import MAX_STEPS, RunResult, Driver, check_steps
+from .folder import RunFolder, is_disk_full, sha256_file, truncate_dump
+from .mpi import world_comm
+
+
+def _verified_restart(folder: RunFolder, record: dict) -> tuple[int, Path]:
+    """The latest restart of the run recorded in run.json whose size and sha256 match the record."""
+    where = short(str(folder.path))
+    run_id = record.get("run_id")
+    if not run_id:
+        raise UserError(f"--resume {where}: run.json has no run id (a run of an older epd): start a new run")
+    recorded = sorted(((int(v["step"]), name, v) for name, v in (record.get("restarts") or {}).items()
+                       if isinstance(v, dict) and name == restart_name(v.get("step", -1), run_id)), reverse=True)
+    present = [(s, n, v) for s, n, v in recorded if (folder.restart_dir / n).is_file()]
+    if not present:
+        raise InputError("--resume", str(folder.path), f"a run folder with restart files of run {run_id} in "
+                         f"{RESTART_DIR}/ (none is left)")
+    step, name, v = present[0]
+    path = folder.restart_dir / name
+    earlier = f"; remove it to resume from step {present[1][0]}" if len(present) > 1 else ""
+    size = path.stat().st_size
+    if size != int(v["bytes"]):
+        raise UserError(f"--resume {where}: {RESTART_DIR}/{name} is corrupted ({size} bytes, {v['bytes']} when "
+                        f"written){earlier}")
+    if sha256_file(path) != v["sha256"]:
+        raise UserError(f"--resume {where}: {RESTART_DIR}/{name} is corrupted (its sha256 differs from the one "
+                        f"recorded when it was written){earlier}")
+    return step, path
+
+
+def _prepare(deck, folder: RunFolder, *, steps, resume: bool, overwrite: bool):
+    """Rank 0: validate, lock and claim the folder; returns (run_id, restart, stop, old record, note)."""
+    if steps is not None:
+        steps = check_steps(steps)
+    n_steps = int(deck.n_steps)
+    if n_steps > MAX_STEPS:
+        raise InputError("process.duration_s", f"{n_steps} steps", f"at most {MAX_STEPS:.0e} steps of dt")
+    if resume:
+        if not (folder.path / RUN_JSON).is_file():
+            raise InputError("--resume", str(folder.path), f"a run folder written by `epd run` (with {RUN_JSON} "
+                             f"and restart files in {RESTART_DIR}/)")
+        folder.create()
+        folder.lock()
+        old = rec.read_json(folder.path / RUN_JSON)
+        restart = _verified_restart(folder, old)
+        stop = n_steps if steps is None else restart[0] + steps
+        if stop <= restart[0]:
+            raise InputError("--steps", steps, f"the run already reached step {restart[0]} of {n_steps}; "
+                             "pass --steps N to continue N more steps")
+        return old["run_id"], restart, stop, old, None
+    folder.create()
+    folder.lock()
+    note = folder.claim_new(overwrite, rec.read_json)
+    return uuid.uuid4().hex[:12], None, (n_steps if steps is None else steps), {}, note
+
+
+def _share(driver: Driver, fn):
+    """Run ``fn`` on rank 0 and give its result (or its user-facing error) to every rank."""
+    out = err = None
+    if driver.rank == 0:
+        try:
+            out = fn()
+        except Exception as exc:  # noqa: BLE001 - every rank must leave with the error
+            err = exc
+    msg = driver.bcast(None if err is None else str(err))
+    if err is not None:
+        raise err
+    if msg is not None:
+        raise UserError(msg)
+    return driver.bcast(out)
+
+
+def execute(deck, folder, *, steps, progress, comm, chunk_steps, ghost_sync, resume, overwrite=False) -> RunResult:
+    if comm == "auto":
+        comm = world_comm()
+    rf = RunFolder(folder, option="--resume" if resume else "-o")
+    driver = Driver(deck, rf, comm=comm, progress=progress, chunk_steps=chunk_steps, ghost_sync=ghost_sync,
+                     resume=resume)
+    try:
+        prepared = _share(driver, lambda: _prepare(deck, rf, steps=steps, resume=resume, overwrite=overwrite))
+        run_id, restart, stop, old, note = prepared
+        if note and driver.rank == 0:
+            print(f"epd run: {note}", file=sys.stderr)
+        driver.run_id = run_id
+        return _run(driver, restart, stop, old)
+    finally:
+        driver.close()
+        if driver.rank == 0:
+            rf.release_reserve()
+            rf.unlock()
+
+
+def _run(driver: Driver, restart, stop: int, old: dict) -> RunResult:
+    deck, folder = driver.deck, driver.folder
+    log_offset = 0
+    try:
+        if driver.rank == 0:
+            (folder / RESTART_DIR).mkdir(exist_ok=True)
+            driver.run_folder.make_reserve()
+            if restart is None:
+                deck.write(folder)
+                _write_scene_yaml(deck.scene, folder / SCENE_FILE)
+            else:
+                truncate_dump(folder / DUMP_FILE, restart[0])
+                with contextlib.suppress(OSError):
+                    log_offset = (folder / LOG_FILE).stat().st_size
+    except OSError as exc:
+        raise SimulationError(f"scene {driver.name!r}: cannot write the run folder {folder}: "
+                              f"{exc.strerror or exc}") from None
+    driver.barrier()
+    driver.last_restart = restart
+    driver.start_lammps(restart)
+    limit = rec.finite_or_none(deck.dt_limit_s)
+    seg: dict = {}
+    if driver.rank == 0:
+        if limit is not None and driver.dt_s > limit and "UNSTABLE TIME STEP" not in " ".join(deck.warnings):
+            print(f"epd run: warning: scene {driver.name!r}: dt = {driver.dt_s:.3g} s is above the stability "
+                  f"limit {limit:.3g} s of the stiffest interaction (forced through); watch for a failure",
+                  file=sys.stderr)
+        for w in deck.warnings:
+            print(f"epd run: warning: scene {driver.name!r}: {w}", file=sys.stderr)
+        driver.data = rec.base_json(driver, old)
+        seg = {"start_step": driver.step, "end_step": None, "mpi_ranks": driver.nranks,
+               "resumed_from": f"{RESTART_DIR}/{restart[1].name}" if restart else None, "_t0": time.perf_counter()}
+        driver.data["segments"].append({k: v for k, v in seg.items() if k != "_t0"} | {"status": "running"})
+        driver.save_json()
+        driver.data["segments"].pop()
+    result = None
+    status, error, signum = "failed", None, 0
+    try:
+        result = driver.run_steps(stop)
+        status = "completed"
+        return result
+    except RunInterrupted as exc:
+        status, signum = "interrupted", exc.signum
+        raise
+    except SimulationError as exc:
+        error = str(exc)
+        raise
+    except OSError as exc:
+        err = driver.disk_error(driver.step, f"writing the run folder failed: {exc.strerror or exc}") \
+            if is_disk_full(exc) or isinstance(exc, PermissionError) else None
+        error = str(err or exc)
+        if err is not None:
+            raise err from None
+        raise
+    except KeyboardInterrupt:
+        status, error = "interrupted", "KeyboardInterrupt outside the signal handler"
+        raise
+    except Exception as exc:
+        error = one_line(f"{type(exc).__name__}: {exc}")
+        raise
+    finally:
+        if driver.rank == 0 and driver.data:
+            with contextlib.suppress(OSError):  # nothing more to do when not even run.json can be written
+                rec.finish_json(driver, seg, result, status, error, log_offset, signum)
+        if driver.rank == 0 and result is not None:
+            n = driver.data["lammps_warnings"]["count"]
+            if n:
+                print(f"epd run: {n} LAMMPS warning(s) in log.lammps, summarised in run.json lammps_warnings",
+                      file=sys.stderr)
+
+
+def _write_scene_yaml(scene, path: Path) -> None:
+    import yaml
+
+    path.write_text(yaml.safe_dump(scene.to_dict(), sort_keys=False))
