@@ -188,6 +188,14 @@ def test_launcher_that_epd_cannot_join_is_refused(work):
     proc, line, _ = _check(work, ["run", "two_particles", "-o", "{w}/new", "--steps", "10"],
                            env={"SLURM_STEP_ID": "0", "SLURM_NTASKS": "3", "SLURM_PROCID": "0"})
     assert proc.returncode == 2 and "srun SLURM_NTASKS=3" in line
+    proc, line, _ = _check(work, ["run", "two_particles", "-o", "{w}/new", "--steps", "10"],
+                           env={"OMPI_COMM_WORLD_SIZE": "4", "OMPI_COMM_WORLD_RANK": "0"})
+    assert proc.returncode == 2 and "OMPI_COMM_WORLD_SIZE=4" in line
+    # a batch script is one process even with SLURM_NTASKS set: it runs (serially), no refusal
+    from epd.run.mpi import detect_launch
+
+    assert not detect_launch({"SLURM_NTASKS": "4", "SLURM_PROCID": "0", "SLURM_JOB_ID": "7"}).parallel
+    assert detect_launch({"SLURM_STEP_ID": "0", "SLURM_STEP_NUM_TASKS": "2", "SLURM_PROCID": "1"}).rank == 1
     proc, line, _ = _check(work, ["run", "two_particles", "-o", "{w}/new", "--np", "2"],
                            env={"PMI_SIZE": "2", "PMI_RANK": "0"})
     assert proc.returncode == 2 and "--np 2" in line and "already one of 2 tasks" in line

@@ -217,3 +217,21 @@ def test_a_disk_filled_by_someone_else_mid_chunk_leaves_run_json_true(tmp_path, 
     res = resume_deck(deck_again, out, progress=False, comm=None)
     assert res.last_step == 600
     assert [s for s, _ in dump_frames(out / "dump.lammpstrj")] == list(range(0, 601, 10))
+
+
+@pytest.mark.lammps
+def test_paths_with_spaces_and_no_chdir(tmp_path):
+    """LAMMPS gets absolute (quoted) paths; the process' working directory never changes."""
+    from epd.run import resume_deck, run_deck
+
+    out = tmp_path / "a folder" / "run 1"
+    cwd = os.getcwd()
+    deck = mini_deck(n=10, n_steps=200, restart_every=100, dump_every=50)
+    run_deck(deck, out, progress=False, comm=None, steps=100)
+    assert os.getcwd() == cwd
+    res = resume_deck(deck, out, progress=False, comm=None)
+    assert res.last_step == 200 and os.getcwd() == cwd
+    assert [s for s, _ in dump_frames(out / "dump.lammpstrj")] == [0, 50, 100, 150, 200]
+    assert (out / "in.lammps").read_text().count(str(out)) == 0, "in.lammps keeps names relative to its folder"
+    with pytest.raises(UserError, match="must not contain"):
+        run_deck(deck, tmp_path / "bad$name", progress=False, comm=None)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import warnings
 from dataclasses import dataclass
 
 from ..errors import UserError
@@ -86,7 +87,9 @@ def world_comm():
     launch = detect_launch()
     if not launch.parallel:
         return None
-    from mpi4py import MPI  # import before creating LAMMPS
+    with warnings.catch_warnings():  # mpi4py's own "suspicious MPI execution environment": ours below says more
+        warnings.simplefilter("ignore", RuntimeWarning)
+        from mpi4py import MPI  # import before creating LAMMPS
 
     size = MPI.COMM_WORLD.Get_size()
     if size != launch.tasks:
