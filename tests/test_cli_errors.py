@@ -60,6 +60,8 @@ def work(tmp_path_factory):
     (w / "huge.yaml").write_text(two + "\n# " + "y" * 30_000_000 + "\n")
     (w / "radius5um.yaml").write_text(_scene_text("default").replace(
         "particles: {count: 80}", "particles: {count: 80, size_classes: [{radius_nm: 5000, fraction: 1.0}]}"))
+    (w / "tolerance.yaml").write_text(_scene_text("default").replace(
+        "numerics: {", "numerics: {table_tolerance: 0.001, table_max_points: 1000, "))
     (w / "empty.lammpstrj").write_text("")
     (w / "notadump.lammpstrj").write_text("hello\nworld\n")
     shutil.copy(w / "binary.yaml", w / "binary.lammpstrj")
@@ -104,6 +106,8 @@ CASES = [
     ("binary-scene", ["run", "{w}/binary.yaml", "-o", "{w}/new"], 2, ["binary"]),
     ("binary-zeta-csv", ["deck", "{w}/binary_zeta.yaml", "-o", "{w}/new"], 2, ["particles.zeta_csv", "binary"]),
     ("radius-5um", ["deck", "{w}/radius5um.yaml", "-o", "{w}/new"], 2, ["domain.suspension.y_min_um"]),
+    ("table-tolerance", ["deck", "{w}/tolerance.yaml", "-o", "{w}/new"], 2,
+     ["numerics.table_tolerance", "against 5.00e-04 = the tolerance over 2 table levels"]),
     # -o at a file or /dev/null
     ("run-o-file", ["run", "two_particles", "-o", "{w}/a_file"], 2, ["is a file"]),
     ("deck-o-file", ["deck", "two_particles", "-o", "{w}/a_file"], 2, ["is a file"]),

@@ -232,8 +232,10 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
         while (worst := worst_error(n)) > target:
             if n >= n_max:
                 raise InputError("numerics.table_tolerance", rel_tol,
-                                 f"needs more than {n_max} table points here (reached {worst:.2e}); "
-                                 "loosen the tolerance or split the table")
+                                 f"needs more than {n_max} table points here (reached {worst:.2e} against "
+                                 f"{target:.2e}" + (f" = the tolerance over {n_levels} table levels" if n_levels > 1
+                                                    else "") + "); loosen the tolerance or raise "
+                                 "numerics.table_max_points")
             n_lo, n = n, min(n_max, int(n * 1.5) | 1)
         # bisect between the last failing and the first passing N (within 3 %)
         while n_lo is not None and n - n_lo > max(2, n // 33):
