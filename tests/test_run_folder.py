@@ -235,3 +235,22 @@ def test_paths_with_spaces_and_no_chdir(tmp_path):
     assert (out / "in.lammps").read_text().count(str(out)) == 0, "in.lammps keeps names relative to its folder"
     with pytest.raises(UserError, match="must not contain"):
         run_deck(deck, tmp_path / "bad$name", progress=False, comm=None)
+
+
+@pytest.mark.lammps
+def test_a_disk_full_before_the_run_is_one_line_and_overwrite_recovers(tmp_path, small_tmpfs):
+    from epd.run import run_deck
+
+    filler = small_tmpfs / "filler"
+    with filler.open("wb") as fh:
+        fh.write(b"\0" * (os.statvfs(small_tmpfs).f_bavail * os.statvfs(small_tmpfs).f_frsize - 12 * 1024))
+    out = small_tmpfs / "r"
+    deck = mini_deck(n=10, n_steps=100, restart_every=50, dump_every=50)  # mini.table is ~50 kB
+    with pytest.raises(SimulationError, match="cannot write the run folder .*No space left"):
+        run_deck(deck, out, progress=False, comm=None)
+    assert json.loads((out / "run.json").read_text())["status"] == "starting", "the folder is known as a run's"
+    filler.unlink()
+    with pytest.raises(UserError, match="holds run .*starting"):
+        run_deck(deck, out, progress=False, comm=None)
+    res = run_deck(deck, out, progress=False, comm=None, overwrite=True)
+    assert res.last_step == 100

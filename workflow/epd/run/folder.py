@@ -231,11 +231,14 @@ class RunFolder:
     def make_reserve(self) -> None:
         """Keep RESERVE_BYTES allocated so run.json can be written after the disk filled up."""
         p = self.path / RESERVE_FILE
-        with contextlib.suppress(OSError):
+        try:
             if p.exists() and p.stat().st_size >= RESERVE_BYTES:
                 return
             with p.open("wb") as fh:
                 fh.write(b"\0" * RESERVE_BYTES)
+        except OSError:  # no room for it: run without (a partial reserve would only take the last bytes)
+            with contextlib.suppress(OSError):
+                p.unlink()
 
     def release_reserve(self) -> None:
         with contextlib.suppress(OSError):

@@ -83,11 +83,11 @@ def _share(driver: Driver, fn):
             out = fn()
         except Exception as exc:  # noqa: BLE001 - every rank must leave with the error
             err = exc
-    msg = driver.bcast(None if err is None else str(err))
+    failed = driver.bcast(None if err is None else (isinstance(err, SimulationError), str(err)))
     if err is not None:
         raise err
-    if msg is not None:
-        raise UserError(msg)
+    if failed is not None:
+        raise (SimulationError if failed[0] else UserError)(failed[1])
     return driver.bcast(out)
 
 
@@ -113,21 +113,28 @@ def execute(deck, folder, *, steps, progress, comm, chunk_steps, ghost_sync, res
 
 def _run(driver: Driver, restart, stop: int, old: dict) -> RunResult:
     deck, folder = driver.deck, driver.folder
-    log_offset = 0
-    try:
-        if driver.rank == 0:
+
+    def write_files() -> int:
+        """Rank 0: the deck's files (new run) or the dump cut back to the restart (resume); the log's size."""
+        try:
             (folder / RESTART_DIR).mkdir(exist_ok=True)
-            driver.run_folder.make_reserve()
             if restart is None:
+                # first of all a record: a folder left half-written (a full disk) is still known as this run's
+                rec.write_json(folder / RUN_JSON, {"status": "starting", "run_id": driver.run_id,
+                                                   "scene_name": driver.name, "steps": 0, "files": sorted(deck.files)})
                 deck.write(folder)
                 _write_scene_yaml(deck.scene, folder / SCENE_FILE)
             else:
                 truncate_dump(folder / DUMP_FILE, restart[0])
-                with contextlib.suppress(OSError):
-                    log_offset = (folder / LOG_FILE).stat().st_size
-    except OSError as exc:
-        raise SimulationError(f"scene {driver.name!r}: cannot write the run folder {folder}: "
-                              f"{exc.strerror or exc}") from None
+        except OSError as exc:
+            raise SimulationError(f"scene {driver.name!r}: cannot write the run folder {folder}: "
+                                  f"{exc.strerror or exc}") from None
+        driver.run_folder.make_reserve()
+        with contextlib.suppress(OSError):
+            return (folder / LOG_FILE).stat().st_size if restart is not None else 0
+        return 0
+
+    log_offset = _share(driver, write_files)
     driver.barrier()
     driver.last_restart = restart
     driver.start_lammps(restart)
