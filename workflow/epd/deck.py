@@ -928,9 +928,12 @@ def _place(model: Model) -> None:
             attempts += 1
             tries += 1
             if attempts > attempts_max or tries > PLACEMENT_TRIES:
+                held = gap > d["numerics"]["min_gap_nm"] * 1e-3  # the barrier sets the gap, not min_gap_nm
                 raise InputError("domain.suspension.fraction", d["domain"]["suspension"]["fraction"],
                                  f"a fraction random sequential placement reaches: placed {i} of {n} particles "
-                                 f"(min gap {gap * 1e3:g} nm); lower the fraction or numerics.min_gap_nm")
+                                 f"(min gap {gap * 1e3:g} nm" + (" = 1.25 x the bulk DLVO barrier position, above "
+                                 "numerics.min_gap_nm); lower the fraction or the count" if held else
+                                 "); lower the fraction or numerics.min_gap_nm"))
             p = np.array([rng.uniform(0, size[0]), rng.uniform(y0 + a, y0 + h - a) if h > 2 * a else y0 + a,
                           rng.uniform(0, size[2]) if dim == 3 else 0.0])
             cx, cy = int(p[0] // cell) % nx, int((p[1] - y0) // cell)
