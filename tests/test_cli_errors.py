@@ -46,6 +46,8 @@ def work(tmp_path_factory):
     restart = w / "run_corrupt" / meta["last_restart"]
     data = restart.read_bytes()
     restart.write_bytes(data[:500] + os.urandom(300) + data[800:])  # a few hundred corrupted bytes
+    shutil.copytree(w / "run", w / "run_garbage")
+    (w / "run_garbage" / "run.json").write_text("{garbage")
     (w / "a_file").write_text("not a folder\n")
     (w / "binary.yaml").write_bytes(bytes(range(256)) * 20)
     (w / "zeta.csv").write_bytes(b"\x89PNG\r\n\x1a\n" + os.urandom(500))
@@ -90,6 +92,7 @@ CASES = [
     ("deck-over-run-folder", ["deck", "drift", "-o", "{w}/run"], 2, ["is a run folder"]),
     ("deck-over-run-folder-overwrite", ["deck", "drift", "-o", "{w}/run", "--overwrite"], 2, ["is a run folder"]),
     ("resume-corrupted-restart", ["run", "--resume", "{w}/run_corrupt"], 2, ["corrupted"]),
+    ("resume-garbage-run-json", ["run", "--resume", "{w}/run_garbage"], 2, ["run.json cannot be read"]),
     ("resume-not-a-run", ["run", "--resume", "{w}/nothing"], 2, ["--resume", "run folder"]),
     ("resume-with-overwrite", ["run", "--resume", "{w}/run", "--overwrite"], 2, ["--overwrite"]),
     # bounded inputs

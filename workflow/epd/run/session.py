@@ -28,6 +28,8 @@ def _verified_restart(folder: RunFolder, record: dict) -> tuple[int, Path]:
     """The latest restart of the run recorded in run.json whose size and sha256 match the record."""
     where = short(str(folder.path))
     run_id = record.get("run_id")
+    if not record:
+        raise UserError(f"--resume {where}: {RUN_JSON} cannot be read (not a JSON record): this folder cannot be resumed")
     if not run_id:
         raise UserError(f"--resume {where}: run.json has no run id (a run of an older epd): start a new run")
     recorded = sorted(((int(v["step"]), name, v) for name, v in (record.get("restarts") or {}).items()
