@@ -46,6 +46,8 @@ def work(tmp_path_factory):
     restart = w / "run_corrupt" / meta["last_restart"]
     data = restart.read_bytes()
     restart.write_bytes(data[:500] + os.urandom(300) + data[800:])  # a few hundred corrupted bytes
+    shutil.copytree(w / "run", w / "run_garbage")
+    (w / "run_garbage" / "run.json").write_text("{garbage")
     (w / "a_file").write_text("not a folder\n")
     (w / "binary.yaml").write_bytes(bytes(range(256)) * 20)
     (w / "zeta.csv").write_bytes(b"\x89PNG\r\n\x1a\n" + os.urandom(500))
@@ -60,6 +62,8 @@ def work(tmp_path_factory):
     (w / "huge.yaml").write_text(two + "\n# " + "y" * 30_000_000 + "\n")
     (w / "radius5um.yaml").write_text(_scene_text("default").replace(
         "particles: {count: 80}", "particles: {count: 80, size_classes: [{radius_nm: 5000, fraction: 1.0}]}"))
+    (w / "tolerance.yaml").write_text(_scene_text("default").replace(
+        "numerics: {", "numerics: {table_tolerance: 0.001, table_max_points: 1000, "))
     (w / "empty.lammpstrj").write_text("")
     (w / "notadump.lammpstrj").write_text("hello\nworld\n")
     shutil.copy(w / "binary.yaml", w / "binary.lammpstrj")
@@ -88,6 +92,7 @@ CASES = [
     ("deck-over-run-folder", ["deck", "drift", "-o", "{w}/run"], 2, ["is a run folder"]),
     ("deck-over-run-folder-overwrite", ["deck", "drift", "-o", "{w}/run", "--overwrite"], 2, ["is a run folder"]),
     ("resume-corrupted-restart", ["run", "--resume", "{w}/run_corrupt"], 2, ["corrupted"]),
+    ("resume-garbage-run-json", ["run", "--resume", "{w}/run_garbage"], 2, ["run.json cannot be read"]),
     ("resume-not-a-run", ["run", "--resume", "{w}/nothing"], 2, ["--resume", "run folder"]),
     ("resume-with-overwrite", ["run", "--resume", "{w}/run", "--overwrite"], 2, ["--overwrite"]),
     # bounded inputs
@@ -104,6 +109,8 @@ CASES = [
     ("binary-scene", ["run", "{w}/binary.yaml", "-o", "{w}/new"], 2, ["binary"]),
     ("binary-zeta-csv", ["deck", "{w}/binary_zeta.yaml", "-o", "{w}/new"], 2, ["particles.zeta_csv", "binary"]),
     ("radius-5um", ["deck", "{w}/radius5um.yaml", "-o", "{w}/new"], 2, ["domain.suspension.y_min_um"]),
+    ("table-tolerance", ["deck", "{w}/tolerance.yaml", "-o", "{w}/new"], 2,
+     ["numerics.table_tolerance", "against 5.00e-04 = the tolerance over 2 table levels"]),
     # -o at a file or /dev/null
     ("run-o-file", ["run", "two_particles", "-o", "{w}/a_file"], 2, ["is a file"]),
     ("deck-o-file", ["deck", "two_particles", "-o", "{w}/a_file"], 2, ["is a file"]),
@@ -188,6 +195,14 @@ def test_launcher_that_epd_cannot_join_is_refused(work):
     proc, line, _ = _check(work, ["run", "two_particles", "-o", "{w}/new", "--steps", "10"],
                            env={"SLURM_STEP_ID": "0", "SLURM_NTASKS": "3", "SLURM_PROCID": "0"})
     assert proc.returncode == 2 and "srun SLURM_NTASKS=3" in line
+    proc, line, _ = _check(work, ["run", "two_particles", "-o", "{w}/new", "--steps", "10"],
+                           env={"OMPI_COMM_WORLD_SIZE": "4", "OMPI_COMM_WORLD_RANK": "0"})
+    assert proc.returncode == 2 and "OMPI_COMM_WORLD_SIZE=4" in line
+    # a batch script is one process even with SLURM_NTASKS set: it runs (serially), no refusal
+    from epd.run.mpi import detect_launch
+
+    assert not detect_launch({"SLURM_NTASKS": "4", "SLURM_PROCID": "0", "SLURM_JOB_ID": "7"}).parallel
+    assert detect_launch({"SLURM_STEP_ID": "0", "SLURM_STEP_NUM_TASKS": "2", "SLURM_PROCID": "1"}).rank == 1
     proc, line, _ = _check(work, ["run", "two_particles", "-o", "{w}/new", "--np", "2"],
                            env={"PMI_SIZE": "2", "PMI_RANK": "0"})
     assert proc.returncode == 2 and "--np 2" in line and "already one of 2 tasks" in line

@@ -196,7 +196,10 @@ class RunFolder:
         if not entries:
             return None
         old = read_json(self.path / RUN_JSON) if (self.path / RUN_JSON).exists() else {}
-        what = (f"holds run {old.get('run_id') or '?'} ({old.get('status', 'unknown')} at step {old.get('steps')})"
+        status = old.get("status", "unknown")
+        if status == "running":  # we hold the lock, so that run is gone without a word (killed, power cut)
+            status = "killed while running"
+        what = (f"holds run {old.get('run_id') or '?'} ({status} at step {old.get('steps')})"
                 if old else f"is not empty ({len(entries)} entries)")
         if not overwrite:
             hint = (f"continue it with `epd run --resume {short(str(self.path))}`, or " if old else "")
@@ -228,11 +231,14 @@ class RunFolder:
     def make_reserve(self) -> None:
         """Keep RESERVE_BYTES allocated so run.json can be written after the disk filled up."""
         p = self.path / RESERVE_FILE
-        with contextlib.suppress(OSError):
+        try:
             if p.exists() and p.stat().st_size >= RESERVE_BYTES:
                 return
             with p.open("wb") as fh:
                 fh.write(b"\0" * RESERVE_BYTES)
+        except OSError:  # no room for it: run without (a partial reserve would only take the last bytes)
+            with contextlib.suppress(OSError):
+                p.unlink()
 
     def release_reserve(self) -> None:
         with contextlib.suppress(OSError):
