@@ -160,8 +160,11 @@ def test_no_electrolyte_at_all_builds_finite_tables():
                 numerics={"contact_softening": 6e-4})  # zeta -5 mV at pH 7: no barrier, contacts must hold vdW
     _finite_tables(d)
     assert len(d._model.bins) == 1  # j = 0: the pH cannot change
-    # 1/kappa = 960 nm: the 1 um cap truncates the EDL where it is still > 1e-3 kT: warned
-    assert any(w.startswith("EDL TRUNCATED") for w in d.warnings) and "# WARNING: EDL TRUNCATED" in d.text()
+    # 1/kappa = 960 nm: the 1 um cap truncates the EDL where the omitted work is still 2.6 kT (> 0.05 kT): warned
+    # with the energy lost and the cap that removes it
+    assert any(w.startswith("PAIR TABLES TRUNCATED") for w in d.warnings) and "# WARNING: PAIR TABLES TRUNCATED" in d.text()
+    assert d.table_report["truncated"] and 2.0 < d.table_report["omitted_kT"] < 3.0
+    assert 3000 < d.table_report["cutoff_wanted_h_nm"] < 5000
 
 
 def test_drift_without_current_needs_a_field():

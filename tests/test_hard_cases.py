@@ -94,15 +94,15 @@ def test_kappa_a_1000(tmp_path):
 
 @pytest.mark.lammps
 def test_no_electrolyte_at_all(tmp_path):
-    """Pure water (pH0 7, no Mg): 1/kappa = 770 nm; the 1 um table cap truncates the EDL at 10 kT: warned
-    (deck header, Deck.warnings, run.json) with the cutoff that removes it."""
+    """Pure water (pH0 7, no Mg): 1/kappa = 770 nm; the 1 um table cap truncates the EDL (omitted work > 0.05 kT):
+    warned (deck header, Deck.warnings, run.json) with the energy lost and the cutoff that removes it."""
     deck = _small(2e-4, suspension={"mg_mM": 0.0, "ph0": 7.0, "closure": "equilibrium"},
                   numerics={"contact_softening": 6e-4})
     m = deck._model
     assert m.bulk_kappa * 420e-9 < 1
-    assert deck.warnings and deck.warnings[0].startswith("EDL TRUNCATED: numerics.max_cutoff_nm = 1000 nm")
-    assert "# WARNING: EDL TRUNCATED" in deck.text() and "max_cutoff_nm >= " in deck.warnings[0]
-    assert deck.table_report["truncated_kT"]["edl"] > 1.0
+    assert deck.warnings and deck.warnings[0].startswith("PAIR TABLES TRUNCATED: numerics.max_cutoff_nm = 1000 nm")
+    assert "# WARNING: PAIR TABLES TRUNCATED" in deck.text() and "max_cutoff_nm >= " in deck.warnings[0]
+    assert deck.table_report["omitted_kT"] > 1.0
     res = run_deck(deck, tmp_path / "r", progress=False, comm=None)
     meta = _assert_clean(tmp_path / "r", res)
     assert meta["warnings"] == list(deck.warnings)

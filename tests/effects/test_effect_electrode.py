@@ -17,7 +17,7 @@ pytestmark = pytest.mark.lammps
 WALL = {"electrode": {"dlvo": True}}
 ONE = dict(particles={"count": 1, "positions_um": [[10.0, 5.0]]},
            effects=["van_der_waals", "double_layer", "contact", "drag", WALL],
-           numerics={"contact_softening": 1e-3, "table_tolerance": 1e-4})
+           numerics={"contact_softening": 1e-3, "table_tolerance": 1e-4, "table_max_points": 60000})  # 1 um wall tables
 
 
 def _fy_at(lmp, y_um):

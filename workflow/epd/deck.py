@@ -39,9 +39,12 @@ contact distance (the tables' reach; for the electrode tables 2 x that of the ra
 the DLVO attraction is refused at build (naming the softening that works) instead of stopping LAMMPS mid-run
 with "Pair distance < table inner cutoff" the first time two particles coagulate.
 
-Cutoffs: the energies left at the table cutoff are reported in the header; when numerics.max_cutoff_nm cuts the
-double layer where it is still above 1e-3 kT (pure water: 1/kappa ~ 1 um) the deck warns (header, Deck.warnings,
-run.json) with the cutoff that would remove it; the cap itself is kept (raising it is a cost decision).
+Cutoffs (epd.pair_potential): every pair table ends at one gap h_cut, the smallest beyond which the work of the
+omitted forces stays below numerics.cutoff_tolerance_kT (default 0.05 kT) for every pair of states; the wall tables
+likewise from the sphere-plate terms. When numerics.max_cutoff_nm prevents it (pure water: 1/kappa ~ 1 um) the
+deck warns (header, Deck.warnings, run.json) with the energy lost and the cap that would remove it; the cap itself
+is kept (raising it is a cost decision). The header and ``table_report["felt_landscapes"]`` give, per pair of
+state bins, the landscape the particles feel (the tabulated force integrated inward from the cutoff).
 """
 
 from __future__ import annotations
@@ -59,7 +62,9 @@ from . import lammps_units as U
 from .constants import K_B
 from .contract import (CALLBACK_FIX, DATA_FILE, DECK_FILE, DUMP_COLUMNS, DUMP_FILE, DUMP_ID, STATE_COLUMNS,
                        TABLE_FILE, TABLE_FILE_FAR, WALL_TABLE_FILE, WALL_TABLE_FILE_FAR)
-from .effects import REGISTRY, make_effect
+from .effects import REGISTRY, Effect, make_effect
+from .pair_potential import (Cutoff, FeltLandscape, Medium, ParticleState, WallState, cutoff_gap, felt_landscape,
+                             pair_potential, sum_pair_terms, sum_wall_terms, wall_potential)
 from .errors import InputError
 from .physics import contact, dlvo, electrochem, mobility
 from .physics.zeta import ZetaCurve
@@ -186,6 +191,10 @@ class Model:
     warnings: list = field(default_factory=list)
     n_steps: int = 0
     every: dict = field(default_factory=dict)
+    pair_effects: list = field(default_factory=list)  # effects with pair (and wall) terms, registry order
+    medium: Medium | None = None
+    pair_cutoff: Cutoff | None = None
+    wall_cutoff: Cutoff | None = None
 
     @property
     def wall_dlvo(self) -> bool:
@@ -193,7 +202,31 @@ class Model:
 
     @property
     def has_tables(self) -> bool:
-        return bool({"van_der_waals", "double_layer"} & set(self.names))
+        return bool(self.pair_effects)
+
+    def particle_state(self, t: int) -> ParticleState:
+        """State (radius, zeta, kappa) of atom type t."""
+        b, c = divmod(t - 1, len(self.classes))
+        return ParticleState(self.classes[c].radius_m, self.bins[b].zeta_V, self.bins[b].kappa_per_m)
+
+    def pair_terms(self, ti: int, tj: int):
+        return sum_pair_terms(self.pair_effects, self.particle_state(ti), self.particle_state(tj), self.medium)
+
+    def wall_state(self) -> WallState:
+        zw, H = _wall_params(self)
+        return WallState(zw, H)
+
+    def wall_terms(self, t: int):
+        return sum_wall_terms(self.pair_effects, self.particle_state(t), self.wall_state(), self.medium)
+
+    def felt_pair(self, ti: int, tj: int):
+        """The pair potential of types ti, tj as LAMMPS applies it (cut at the table cutoff)."""
+        return pair_potential(self.pair_effects, self.particle_state(ti), self.particle_state(tj), self.medium,
+                              self.pair_cutoff.h_used_m if self.pair_cutoff else None)
+
+    def felt_wall(self, t: int):
+        return wall_potential(self.pair_effects, self.particle_state(t), self.wall_state(), self.medium,
+                              self.wall_cutoff.h_used_m if self.wall_cutoff else None)
 
     @property
     def n_types(self) -> int:
@@ -286,8 +319,12 @@ def build_model(scene: Scene) -> Model:
     young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
     model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
                   bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young)
+    model.pair_effects = [e for e in (make_effect(n, scene.effect_parameters(n)) for n in REGISTRY if n in names)
+                          if type(e).pair_terms is not Effect.pair_terms]
+    model.medium = Medium(data["particles"]["hamaker_J"], s["eps_r"], T, num["h_min_nm"] * 1e-9)
     if model.wall_dlvo:
         _check_wall_dlvo(model)
+    _cutoffs(model)
     _time_step(model)
     _build_tables(model)
     if model.wall_dlvo:
@@ -308,41 +345,49 @@ def _pair_state(model, ti, tj):
 
 
 def _pair_functions(model, ti, tj):
-    """Force (1e-9 N) and energy (1e-15 J) of type pair (ti, tj) as functions of r (um)."""
-    d, names = model.data, model.names
-    bi, ci, bj, cj = _pair_state(model, ti, tj)
-    a1, a2 = ci.radius_m, cj.radius_m
-    H = d["particles"]["hamaker_J"]
-    hmin = d["numerics"]["h_min_nm"] * 1e-9
-    eps = d["suspension"]["eps_r"]
-    kap = 0.5 * (bi.kappa_per_m + bj.kappa_per_m)
-    vdw, edl = "van_der_waals" in names, "double_layer" in names
+    """Force (1e-9 N) and energy (1e-15 J) of type pair (ti, tj) as functions of r (um): the sum of the pair terms.
 
-    # dlvo_* hold the total force below h_min (energy continued linearly): one kink, at contact + h_min.
-    # An effect that is off enters as a zero Hamaker constant or zero potentials.
-    args = (a1, a2, bi.zeta_V * edl, bj.zeta_V * edl, kap, H * vdw, eps, hmin)
+    The terms hold the force below h_min (energy continued linearly): one kink, at contact + h_min.
+    """
+    a_sum = model.classes[(ti - 1) % len(model.classes)].radius_m + model.classes[(tj - 1) % len(model.classes)].radius_m
+    pot = pair_potential(model.pair_effects, model.particle_state(ti), model.particle_state(tj), model.medium, None)
 
     def force(r_um):
-        return U.force_to_lammps(dlvo.dlvo_force(np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2, *args))
+        return U.force_to_lammps(pot.ideal_force(np.asarray(r_um, dtype=float) * 1e-6 - a_sum))
 
     def energy(r_um):
-        return U.energy_to_lammps(dlvo.dlvo_energy(np.asarray(r_um, dtype=float) * 1e-6 - a1 - a2, *args))
+        return U.energy_to_lammps(pot.ideal_energy(np.asarray(r_um, dtype=float) * 1e-6 - a_sum))
 
     return force, energy
 
 
+def _cutoffs(model: Model) -> None:
+    """Table cutoffs from the cutoff rule (epd.pair_potential.cutoff_gap) over every type pair (and wall type)."""
+    if not model.pair_effects:
+        return
+    num = model.data["numerics"]
+    kT = model.medium.kT
+    tol, cap, hmin = num["cutoff_tolerance_kT"] * kT, num["max_cutoff_nm"] * 1e-9, model.medium.h_min_m
+    types = range(1, model.n_types + 1)
+    model.pair_cutoff = cutoff_gap([model.pair_terms(ti, tj) for ti in types for tj in types if tj >= ti], hmin,
+                                   tol, cap)
+    if model.wall_dlvo:
+        model.wall_cutoff = cutoff_gap([model.wall_terms(t) for t in types], hmin, tol, cap)
+    for what, c in (("pair", model.pair_cutoff), ("electrode wall", model.wall_cutoff)):
+        if c is not None and c.capped:
+            model.warnings.append(
+                f"{what.upper()} TABLES TRUNCATED: numerics.max_cutoff_nm = {num['max_cutoff_nm']:g} nm caps the "
+                f"{what} tables where the omitted forces still carry {c.omitted_J / kT:.3g} kT (> "
+                f"numerics.cutoff_tolerance_kT = {num['cutoff_tolerance_kT']:g} kT); the particles feel a potential "
+                f"shifted by up to that much; max_cutoff_nm >= {c.h_wanted_m * 1e9:.5g} nm removes the truncation")
+
+
 def table_range_um(model, ci, cj):
     """(r_inner, r_cut, r_split or None, r_kink) in um for size classes ci, cj (1-based)."""
-    num, names = model.data["numerics"], model.names
+    num = model.data["numerics"]
     a1, a2 = model.classes[ci - 1].radius_m, model.classes[cj - 1].radius_m
     contact_um = (a1 + a2) * 1e6
-    h_cut = 0.0
-    if "van_der_waals" in names:
-        h_cut = max(h_cut, num["vdw_cutoff_nm"] * 1e-9)
-    kmin = min(b.kappa_per_m for b in model.bins)
-    if "double_layer" in names:
-        h_cut = max(h_cut, num["edl_cutoff_debye"] / kmin)
-    h_cut = min(h_cut, num["max_cutoff_nm"] * 1e-9)
+    h_cut = model.pair_cutoff.h_used_m
     r_cut = round(contact_um + h_cut * 1e6, 6)
     r_inner = round(contact_um * (1.0 - num["table_inner_overlap"]), 6)
     hmin_um = num["h_min_nm"] * 1e-3
@@ -370,7 +415,7 @@ def force_floor_lammps(model, fmax_lammps: float = 0.0) -> float:
 
 
 def _build_tables(model: Model) -> None:
-    if not ({"van_der_waals", "double_layer"} & set(model.names)):
+    if not model.has_tables:
         return
     num = model.data["numerics"]
     S = len(model.classes)
@@ -411,53 +456,35 @@ def _build_tables(model: Model) -> None:
                           "max_rel_force_error": worst, "force_floor_N": float(U.force_from_lammps(floor)),
                           "tolerance": num["table_tolerance"]}
     model.table_report["bytes"] = sum(len(t.encode()) for t in _table_files(model).values())
-    _check_truncation(model)
+    _felt_report(model)
 
 
-TRUNCATION_KT = 1e-3  # |V| at the table cutoff above this (in kT) is reported as a truncation
+def _felt_report(model: Model) -> None:
+    """Cutoff and felt landscape of every pair of state bins (and size classes) into table_report."""
+    num, kT = model.data["numerics"], model.medium.kT
+    c = model.pair_cutoff
+    lands = []
+    S = len(model.classes)
+    for ti in range(1, model.n_types + 1):
+        for tj in range(ti, model.n_types + 1):
+            land = felt_landscape(model.felt_pair(ti, tj), kT)
+            (bi, ci), (bj, cj) = divmod(ti - 1, S), divmod(tj - 1, S)
+            lands.append({"types": [ti, tj], "bins": [bi, bj], "size_classes": [ci + 1, cj + 1], **land.to_dict(),
+                          "summary": land.summary()})
+    model.table_report.update({
+        "cutoff_h_nm": c.h_used_m * 1e9, "cutoff_wanted_h_nm": c.h_wanted_m * 1e9,
+        "cutoff_tolerance_kT": num["cutoff_tolerance_kT"], "omitted_kT": c.omitted_J / kT,
+        "truncated": c.capped, "felt_landscapes": lands,
+        "cutoff_note": (f"cutoff rule: tables end {c.h_used_m * 1e9:.4g} nm beyond contact, where the omitted work "
+                        f"is {c.omitted_J / kT:.3g} kT (tolerance numerics.cutoff_tolerance_kT = "
+                        f"{num['cutoff_tolerance_kT']:g} kT" + (f"; CAPPED, the rule wants {c.h_wanted_m * 1e9:.5g} nm"
+                                                                if c.capped else "") + ")")})
 
 
-def _check_truncation(model: Model) -> None:
-    """|EDL| and |vdW| energies at the table cutoff (kT); warn when the cap numerics.max_cutoff_nm cut the EDL
-    where it is still above TRUNCATION_KT (e.g. pure water: 1/kappa ~ 1 um), naming the cutoff it needs.
-
-    The cap is kept (it bounds the neighbour-list cost; raising it is the user's call): the warning goes to the
-    deck header, Deck.warnings and run.json.
-    """
-    d, names, num = model.data, model.names, model.data["numerics"]
-    kT = K_B * d["suspension"]["temperature_K"]
-    eps, H, hmin = d["suspension"]["eps_r"], d["particles"]["hamaker_J"], num["h_min_nm"] * 1e-9
-    kmin = min(b.kappa_per_m for b in model.bins)
-    zmax = max(abs(b.zeta_V) for b in model.bins)
-    worst_edl = worst_vdw = 0.0
-    need = 0.0
-    capped = False
-    for ci in range(1, len(model.classes) + 1):
-        for cj in range(ci, len(model.classes) + 1):
-            a1, a2 = model.classes[ci - 1].radius_m, model.classes[cj - 1].radius_m
-            r_in, r_cut, _, _ = table_range_um(model, ci, cj)
-            h_cut = r_cut * 1e-6 - a1 - a2
-            want = max(num["vdw_cutoff_nm"] * 1e-9 if "van_der_waals" in names else 0.0,
-                       num["edl_cutoff_debye"] / kmin if "double_layer" in names else 0.0)
-            capped = capped or want > num["max_cutoff_nm"] * 1e-9 * (1 + 1e-9)
-            if "double_layer" in names:
-                e = abs(float(dlvo.edl_energy(h_cut, a1, a2, zmax, zmax, kmin, eps))) / kT
-                worst_edl = max(worst_edl, e)
-                if e > TRUNCATION_KT:
-                    h = h_cut * np.geomspace(1.0, 1e3, 3000)
-                    v = np.abs(dlvo.edl_energy(h, a1, a2, zmax, zmax, kmin, eps)) / kT
-                    ok = np.nonzero(v <= TRUNCATION_KT)[0]
-                    need = max(need, float(h[ok[0]]) if len(ok) else float(h[-1]))
-            if "van_der_waals" in names:
-                worst_vdw = max(worst_vdw, abs(float(dlvo.vdw_energy(h_cut, a1, a2, H, hmin))) / kT)
-    model.table_report["truncated_kT"] = {"edl": worst_edl, "vdw": worst_vdw}
-    model.table_report["cutoff_note"] = (f"energies at the table cutoff (largest |zeta|, smallest kappa): |EDL| "
-                                         f"{worst_edl:.3g} kT, |vdW| {worst_vdw:.3g} kT")
-    if capped and worst_edl > TRUNCATION_KT:
-        model.warnings.append(
-            f"EDL TRUNCATED: numerics.max_cutoff_nm = {num['max_cutoff_nm']:g} nm caps the tables where the double "
-            f"layer is still {worst_edl:.3g} kT (1/kappa = {1e9 / kmin:.4g} nm; > {TRUNCATION_KT:g} kT); "
-            f"max_cutoff_nm >= {need * 1e9:.4g} nm removes the truncation")
+def felt_landscapes(model: Model) -> list[FeltLandscape]:
+    """Felt landscapes of every type pair (ti <= tj), in table order."""
+    return [felt_landscape(model.felt_pair(ti, tj), model.medium.kT)
+            for ti in range(1, model.n_types + 1) for tj in range(ti, model.n_types + 1)]
 
 
 def _table_files(model) -> dict[str, str]:
@@ -503,7 +530,7 @@ def _check_wall_dlvo(model) -> None:
     if "contact" not in names:
         raise InputError("effects.electrode.dlvo", True, "false, or add effect contact: the Hertz wall contact "
                          "holds particles against the sphere-plate attraction (without it they sink into the cathode)")
-    if not ({"van_der_waals", "double_layer"} & set(names)):
+    if not model.pair_effects:
         raise InputError("effects.electrode.dlvo", True, "false, or add effect van_der_waals and/or double_layer "
                          "(the sphere-plate terms follow the pair terms the scene has)")
     n_groups = 1 + len(model.classes) + model.n_types
@@ -515,24 +542,13 @@ def _check_wall_dlvo(model) -> None:
 
 
 def _wall_functions(model, t):
-    """Force (1e-9 N, + = away from the cathode) and energy (1e-15 J) of atom type t vs centre distance y (um)."""
-    d, names = model.data, model.names
-    S = len(model.classes)
-    b, c = divmod(t - 1, S)
-    bb, cl = model.bins[b], model.classes[c]
-    a = cl.radius_m
-    hmin = d["numerics"]["h_min_nm"] * 1e-9
-    eps = d["suspension"]["eps_r"]
-    zw, H = _wall_params(model)
-    vdw, edl = "van_der_waals" in names, "double_layer" in names
+    """Force (1e-9 N, + = away from the cathode) and energy (1e-15 J) of atom type t vs centre distance y (um).
 
-    args = (a, bb.zeta_V * edl, zw * edl, bb.kappa_per_m, H * vdw, eps, hmin)
-
-    def force_N(h):  # noqa: N802
-        return dlvo.dlvo_force_sphere_plate(h, *args)
-
-    def energy_J(h):  # noqa: N802
-        return dlvo.dlvo_energy_sphere_plate(h, *args)
+    The sum of the effects' sphere-plate terms, held below h_min like the pairs.
+    """
+    a = model.classes[(t - 1) % len(model.classes)].radius_m
+    pot = wall_potential(model.pair_effects, model.particle_state(t), model.wall_state(), model.medium, None)
+    force_N, energy_J = pot.ideal_force, pot.ideal_energy  # noqa: N806
 
     def force(y_um):
         return U.force_to_lammps(force_N(np.asarray(y_um, dtype=float) * 1e-6 - a))
@@ -547,7 +563,7 @@ def wall_range_um(model, c) -> tuple[float, float, float | None, float]:
     """(y_inner, y_cut, y_split or None, y_kink) in um for size class c (1-based): centre distance from y = 0."""
     num = model.data["numerics"]
     a_um = model.classes[c - 1].radius_m * 1e6
-    h_cut = table_range_um(model, c, c)[1] - 2 * a_um  # the pairs' reach beyond contact
+    h_cut = model.wall_cutoff.h_used_m * 1e6  # the cutoff rule on the sphere-plate terms
     y_cut = round(a_um + h_cut, 6)
     y_in = round(a_um * (1.0 - 2.0 * num["table_inner_overlap"]), 6)
     hmin_um = num["h_min_nm"] * 1e-3
@@ -672,6 +688,17 @@ def _build_wall_tables(model: Model) -> None:
                          "max_rel_force_error": err, "force_floor_N": float(U.force_from_lammps(floor)),
                          "tolerance": tol, "zeta_wall_V": zw, "hamaker_J": H}
     model.wall_report["bytes"] = sum(len(v.encode()) for v in _wall_table_files(model).values())
+    c, kT, S = model.wall_cutoff, model.medium.kT, len(model.classes)
+    lands = []
+    for t in range(1, model.n_types + 1):
+        land = felt_landscape(model.felt_wall(t), kT)
+        lands.append({"type": t, "bin": (t - 1) // S, "size_class": (t - 1) % S + 1, **land.to_dict(),
+                      "summary": land.summary()})
+    model.wall_report.update({
+        "cutoff_h_nm": c.h_used_m * 1e9, "cutoff_wanted_h_nm": c.h_wanted_m * 1e9, "omitted_kT": c.omitted_J / kT,
+        "truncated": c.capped, "felt_landscapes": lands,
+        "cutoff_note": (f"electrode tables end {c.h_used_m * 1e9:.4g} nm from the cathode (omitted work "
+                        f"{c.omitted_J / kT:.3g} kT); felt sphere-plate landscapes per atom type:")})
 
 
 def _wall_table_files(model) -> dict[str, str]:
@@ -764,10 +791,10 @@ def _time_step(model: Model) -> None:
         reachable = True
         if model.has_tables and f_rep > push:
             reachable = False  # reachable if any state bin has no barrier above BARRIER_KT
+            c_min = min(model.classes, key=lambda c: c.radius_m).index
             for bb in model.bins:
-                land = dlvo.dlvo_landscape(amin, amin, bb.zeta_V, bb.zeta_V, bb.kappa_per_m,
-                                           d["particles"]["hamaker_J"] if "van_der_waals" in names else 0.0,
-                                           d["suspension"]["eps_r"], T, num["h_min_nm"] * 1e-9)
+                t = model.type_id(bb.index, c_min)
+                land = felt_landscape(model.felt_pair(t, t), K_B * T)
                 if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
                     reachable = True
         load = push + (f_att if reachable else 0.0) + K_B * T / (amin * 1e-2)
@@ -859,14 +886,11 @@ def _gap_beyond_barrier_um(model: Model) -> float:
     (the run would stop on its first step). Placement therefore starts pairs 25 % beyond the barrier
     position when the bulk state has a barrier above BARRIER_KT, and the deck header says so.
     """
-    if not (model.has_tables and "double_layer" in model.names) or model.data["particles"]["positions_um"] is not None:
+    if not model.has_tables or model.data["particles"]["positions_um"] is not None:
         return 0.0
     d = model.data
-    b = model.bins[model.bulk_bin]
-    a = min(c.radius_m for c in model.classes)
-    land = dlvo.dlvo_landscape(a, a, b.zeta_V, b.zeta_V, b.kappa_per_m,
-                               d["particles"]["hamaker_J"] if "van_der_waals" in model.names else 0.0,
-                               d["suspension"]["eps_r"], d["suspension"]["temperature_K"], d["numerics"]["h_min_nm"] * 1e-9)
+    t = model.type_id(model.bulk_bin, min(model.classes, key=lambda c: c.radius_m).index)
+    land = felt_landscape(model.felt_pair(t, t), model.medium.kT)
     if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
         return 0.0
     gap_um = 1.25 * land.barrier_h_m * 1e6
@@ -1035,7 +1059,7 @@ class DeckContext:
 
     def dlvo_pair_coeff_lines(self, owner: str) -> list[str]:
         m = self.model
-        if owner != ("van_der_waals" if "van_der_waals" in m.names else "double_layer"):
+        if not m.pair_effects or owner != m.pair_effects[0].name:  # the first pair effect writes the tables
             return []
         rep = m.table_report
         lines = [f"# {rep['n_tables']} tables ({TABLE_FILE}" + (f" near, {TABLE_FILE_FAR} far" if rep["split"] else "")
@@ -1211,6 +1235,15 @@ def _header(model: Model, resume) -> str:
                      f"{r['max_rel_force_error']:.2e}; cathode zeta {r['zeta_wall_V'] * 1e3:g} mV")
     if model.table_report.get("cutoff_note"):
         lines.append(model.table_report["cutoff_note"])
+        lines.append("felt pair landscapes (the tabulated force integrated inward from the cutoff), per pair of state "
+                     "bins (size classes):")
+        for ls in model.table_report["felt_landscapes"]:
+            b, c = ls["bins"], ls["size_classes"]
+            lines.append(f"  bins {b[0]}-{b[1]} (s{c[0]}-s{c[1]}): {ls['summary']}")
+    if model.wall_report.get("cutoff_note"):
+        lines.append(model.wall_report["cutoff_note"])
+        for ls in model.wall_report["felt_landscapes"]:
+            lines.append(f"  electrode, type {ls['type']} (bin {ls['bin']}, s{ls['size_class']}): {ls['summary']}")
     lines += [f"WARNING: {w}" for w in model.warnings]
     lines.append("units micro: um, picogram, us, K, picocoulomb; see epd/lammps_units.py")
     return "\n".join("# " + ln if ln else "#" for ln in lines) + "\n"
@@ -1232,7 +1265,11 @@ def build_deck(scene: Scene) -> Deck:
     d = model.data
     inter = {"radius_m": model.classes[0].radius_m, "hamaker_J": d["particles"]["hamaker_J"],
              "eps_r": d["suspension"]["eps_r"], "temperature_K": d["suspension"]["temperature_K"],
-             "h_min_m": d["numerics"]["h_min_nm"] * 1e-9, "zeta_V": bb.zeta_V, "kappa_per_m": model.bulk_kappa}
+             "h_min_m": d["numerics"]["h_min_nm"] * 1e-9, "zeta_V": bb.zeta_V, "kappa_per_m": model.bulk_kappa,
+             # what the analysis needs to judge bonds with the potential the dynamics felt (epd.pair_potential)
+             "pair_effects": {e.name: dict(e.params) for e in model.pair_effects},
+             "cutoff_h_m": model.pair_cutoff.h_used_m if model.pair_cutoff else None,
+             "state_bins": [[b.zeta_V, b.kappa_per_m] for b in model.bins], "n_size_classes": len(model.classes)}
     return Deck(scene=scene, setup=setup, files=files, n_steps=model.n_steps, dt_s=model.dt_s,
                 dump_every=model.every["dump"], restart_every=model.every["restart"],
                 thermo_every=model.every["thermo"], callback=cb, seed=d["numerics"]["seed"],

@@ -217,10 +217,10 @@ SCHEMA: dict[str, dict[str, Field]] = {
                                  "", 0.001, 0.5),
         "h_min_nm": F("float", C.H_MIN_DEFAULT * 1e9, "minimum surface separation: vdW (and EDL) force held below "
                       "it", "nm", 0.01, 100),
-        "vdw_cutoff_nm": F("float", 100.0, "surface separation at which the tables end (at least)", "nm", 1, 1e5),
-        "edl_cutoff_debye": F("float", 10.0, "tables reach at least this many Debye lengths beyond contact", "",
-                              1, 100),
-        "max_cutoff_nm": F("float", 1000.0, "cap on the table range beyond contact", "nm", 1, 1e5),
+        "cutoff_tolerance_kT": F("float", 0.05, "pair and wall tables end at the smallest gap beyond which the work "
+                                 "of the omitted forces (and so |V|) stays below this", "kT", 1e-6, 10.0),
+        "max_cutoff_nm": F("float", 1000.0, "cap on the table range beyond contact (the deck warns with the energy "
+                           "lost when it prevents the cutoff rule)", "nm", 1, 1e5),
         "contact_softening": F("float", 1.0, "Young's modulus used = young_GPa x this (explicit, reported in the "
                                "deck header)", "", 1e-12, 1.0),
         "state_bins": F("int", 8, "K: pH bins of the per-particle state (electrolysis); atom types = K x size "

@@ -1,13 +1,13 @@
-"""Regenerate the reference dumps of the three paper scenes (real runs, thinned).
+"""Regenerate the reference dumps of the three paper scenes (real runs, shortened, thinned).
 
-    .venv/bin/epd run paper_stable -o /tmp/paper/paper_stable --no-progress        # ~6 min
-    .venv/bin/epd run paper_flocculated -o /tmp/paper/paper_flocculated --no-progress  # ~7 min
-    .venv/bin/epd run paper_coagulated -o /tmp/paper/paper_coagulated --no-progress   # ~35 min
+    nice .venv/bin/python tests/data/paper_runs/make_reference.py run /tmp/paper paper_stable paper_flocculated
+    nice .venv/bin/python tests/data/paper_runs/make_reference.py run /tmp/paper paper_coagulated
     .venv/bin/python tests/data/paper_runs/make_reference.py /tmp/paper
 
-keeps every frame at a multiple of 0.2 s (11 frames over the 2 s of current) and the run.json
-of each run, so tests/analysis/test_paper_states.py analyses real simulation output without
-re-running 50 minutes of LAMMPS.
+``run`` runs each shipped scene for DURATION_S (not the scene's 2 s: the states are clear well
+before; the scene's duration is shortened in the run's scene and run.json says so); the last
+command keeps every frame at a multiple of EVERY_S and the run.json of each run, so
+tests/analysis/test_paper_states.py analyses real simulation output without re-running LAMMPS.
 """
 
 from __future__ import annotations
@@ -20,27 +20,42 @@ import json
 
 HERE = Path(__file__).resolve().parent
 SCENES = ("paper_stable", "paper_flocculated", "paper_coagulated")
-EVERY_S = 0.2
+#: simulated seconds of the reference runs (the shipped scenes run 2 s); coagulated: dt 3.6e-8 s
+DURATION_S = {"paper_stable": 1.0, "paper_flocculated": 1.0, "paper_coagulated": 0.4}
+EVERY_S = {"paper_stable": 0.2, "paper_flocculated": 0.2, "paper_coagulated": 0.1}
 
 
-def thin(src: Path, dst: Path, dt_s: float) -> int:
+def run(root: str, scenes) -> None:
+    from epd.deck import build_deck
+    from epd.run import run_deck
+    from epd.scene import load_scene, scene_from_dict
+
+    for scene in scenes:
+        raw = load_scene(scene).to_dict()
+        raw["process"]["duration_s"] = DURATION_S[scene]
+        deck = build_deck(scene_from_dict(raw))
+        res = run_deck(deck, Path(root) / scene, progress=False)
+        print(f"{scene}: {res.last_step} steps, {res.wall_time_s:.0f} s wall, {res.atom_steps_per_s:.3g} atom-steps/s")
+
+
+def thin(src: Path, dst: Path, dt_s: float, every_s: float) -> int:
     kept = 0
     with src.open() as fh, dst.open("w") as out:
         block: list[str] = []
         for line in fh:
             if line.startswith("ITEM: TIMESTEP") and block:
-                kept += _emit(block, out, dt_s)
+                kept += _emit(block, out, dt_s, every_s)
                 block = []
             block.append(line)
         if block:
-            kept += _emit(block, out, dt_s)
+            kept += _emit(block, out, dt_s, every_s)
     return kept
 
 
-def _emit(block, out, dt_s) -> int:
+def _emit(block, out, dt_s, every_s) -> int:
     t = int(block[1]) * dt_s
-    k = round(t / EVERY_S)
-    if abs(t - k * EVERY_S) < 0.5 * 0.02:  # the dump interval of the paper scenes is 0.02 s
+    k = round(t / every_s)
+    if abs(t - k * every_s) < 0.5 * 0.02:  # the dump interval of the paper scenes is 0.02 s
         out.writelines(block)
         return 1
     return 0
@@ -48,16 +63,19 @@ def _emit(block, out, dt_s) -> int:
 
 def main(root: str) -> None:
     for scene in SCENES:
-        run = Path(root) / scene
-        meta = json.loads((run / "run.json").read_text())
+        run_dir = Path(root) / scene
+        meta = json.loads((run_dir / "run.json").read_text())
         if meta.get("status") != "completed":
-            raise SystemExit(f"{run}: status {meta.get('status')!r}, expected 'completed'")
+            raise SystemExit(f"{run_dir}: status {meta.get('status')!r}, expected 'completed'")
         dst = HERE / scene
         dst.mkdir(exist_ok=True)
-        n = thin(run / "dump.lammpstrj", dst / "dump.lammpstrj", meta["dt_s"])
-        shutil.copy(run / "run.json", dst / "run.json")
+        n = thin(run_dir / "dump.lammpstrj", dst / "dump.lammpstrj", meta["dt_s"], EVERY_S[scene])
+        shutil.copy(run_dir / "run.json", dst / "run.json")
         print(f"{scene}: {n} frames, t = {meta['simulated_time_s']:.3g} s")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    if sys.argv[1] == "run":
+        run(sys.argv[2], sys.argv[3:] or SCENES)
+    else:
+        main(sys.argv[1])

@@ -1,17 +1,24 @@
-"""Classification of particle pairs by the DLVO well they sit in (uses :mod:`epd.physics.dlvo`).
+"""Classification of particle pairs by the well of the potential the dynamics felt (:mod:`epd.pair_potential`).
 
-For every pair with surface gap h <= ``search_gap_m`` (default half the mean radius) the pair
-energy V(h) = ``dlvo_energy(h, a_i, a_j, psi_i, psi_j, kappa_ij, ...)`` is evaluated exactly,
-with psi = the zeta potential (per-atom column ``d_zeta_V`` when the dump has it, else the bulk
-``interaction.zeta_V``) and kappa_ij the mean of the two particles' ``d_kappa_per_m`` (else the
-bulk value). The pair's landscape (``dlvo_landscape``) gives the barrier. A pair is *bound*
-when V(h) <= -``bound_kT`` (default 1 kT), and then
+The potential is the one LAMMPS applied: the sum of the run's pair effects' terms (run.json
+``interaction.pair_effects``), cut at the run's table cutoff (``interaction.cutoff_h_m``) and
+integrated inward from it, the force held below h_min. For a dump without those keys (a foreign
+dump, or one from before the cutoff rule) van_der_waals + double_layer, not cut, are used, and
+:func:`potential_description` (also in the analysis JSON, ``interaction.potential``) says so.
+
+For every pair with surface gap h <= ``search_gap_m`` (default half the mean radius) the felt
+energy V(h) is evaluated with each particle's own state: psi (zeta) and kappa of its state bin
+(its atom type, when run.json lists the bins: the state the tables used), else the per-atom
+columns ``d_zeta_V``/``d_kappa_per_m``, else the bulk ``interaction`` values (the double layer
+uses the mean kappa of the two particles). The
+pair's felt landscape (``felt_landscape``) gives the barrier. A pair is *bound* when
+V(h) <= -``bound_kT`` (default 1 kT), and then
 
 - **primary** (coagulated contact) if the landscape has an effective barrier
-  (>= ``Landscape.BARRIER_MIN_KT`` = 10 kT) and h <= its position, or if it has none and the
+  (>= ``pair_potential.BARRIER_MIN_KT`` = 10 kT) and h <= its position, or if it has none and the
   pair is in contact (h <= ``contact_gap_factor`` x (a_i + a_j)/2, as for the deposit);
 - **secondary** (flocculated) if the barrier is effective, h is beyond it and the secondary well
-  is a flocculating one (at least ``Landscape.SECONDARY_MIN_KT`` = 3 kT deep: a shallower well holds
+  is a flocculating one (at least ``pair_potential.SECONDARY_MIN_KT`` = 3 kT deep: a shallower well holds
   pairs only transiently, so they count as unbound);
 - **none** otherwise (also every unbound pair).
 
@@ -28,8 +35,12 @@ import numpy as np
 
 from ..constants import K_B
 from ..errors import InputError
+from ..pair_potential import Medium, ParticleState, felt_landscape, pair_potential
 from .dump import Frame, Interaction
 from .neighbors import pairs_within_gap
+
+#: the pair effects assumed when a dump's run.json does not name them
+DEFAULT_PAIR_EFFECTS = (("van_der_waals", ()), ("double_layer", ()))
 
 NONE, SECONDARY, PRIMARY = 0, 1, 2
 KIND_NAMES = {NONE: "none", SECONDARY: "secondary", PRIMARY: "primary"}
@@ -60,10 +71,31 @@ class Bonds:
         return {KIND_NAMES[k]: int(np.sum(self.kind == k)) for k in (PRIMARY, SECONDARY, NONE)}
 
 
-def _dlvo():
-    from ..physics import dlvo  # the lead's module (docs/physics_api.md)
+def pair_effects(interaction: Interaction) -> list:
+    """The effect objects whose pair terms make the potential (epd.effects), from ``interaction.pair_effects``."""
+    from ..effects import make_effect  # noqa: PLC0415
 
-    return dlvo
+    spec = interaction.pair_effects if interaction.pair_effects is not None else DEFAULT_PAIR_EFFECTS
+    return [make_effect(name, dict(params)) for name, params in spec]
+
+
+def medium(interaction: Interaction) -> Medium:
+    return Medium(interaction.hamaker_J, interaction.eps_r, interaction.temperature_K, interaction.h_min_m)
+
+
+def felt_potential(interaction: Interaction, s1: ParticleState, s2: ParticleState):
+    """The pair potential the dynamics felt (epd.pair_potential.Potential); states may hold arrays."""
+    return pair_potential(pair_effects(interaction), s1, s2, medium(interaction), interaction.cutoff_h_m)
+
+
+def potential_description(interaction: Interaction) -> str:
+    """Which potential the bond classes use, in words."""
+    known = interaction.pair_effects is not None
+    names = " + ".join(n for n, _ in (interaction.pair_effects if known else DEFAULT_PAIR_EFFECTS)) or "none"
+    cut = (f"cut at the run's table cutoff h = {interaction.cutoff_h_m * 1e9:.4g} nm (as LAMMPS applied it)"
+           if interaction.cutoff_h_m is not None else "not cut (no table cutoff known: the ideal formula)")
+    src = "the run's pair effects" if known else f"assumed pair effects (interaction from {interaction.source})"
+    return f"{names} ({src}), force held below h_min = {interaction.h_min_m * 1e9:.4g} nm, {cut}"
 
 
 class BondClassifier:
@@ -98,8 +130,17 @@ class BondClassifier:
         return self.interaction or frame.interaction
 
     def particle_parameters(self, frame: Frame):
-        """psi (V) and kappa (1/m) per particle (N,), from the per-atom columns or the bulk values."""
+        """psi (V) and kappa (1/m) per particle (N,): the state bin of its atom type when the run.json lists the
+        bins (the state the pair tables used), else the per-atom columns, else the bulk values."""
         it = self._inter(frame)
+        if it.state_bins is not None and frame.types is not None:
+            b = (np.asarray(frame.types).astype(int) - 1) // max(it.n_size_classes, 1)
+            if b.size and (b.min() < 0 or b.max() >= len(it.state_bins)):
+                raise InputError("type", f"{b.min() + 1}..{b.max() + 1} (state bins)",
+                                 f"atom types of the run's {len(it.state_bins)} state bins x {it.n_size_classes} "
+                                 "size classes")
+            sb = np.asarray(it.state_bins, dtype=float)
+            return sb[b, 0], sb[b, 1]
         z = frame.column(self.zeta_column)
         k = frame.column(self.kappa_column)
         psi = np.full(frame.n, it.zeta_V) if z is None else np.asarray(z, dtype=float)
@@ -107,19 +148,19 @@ class BondClassifier:
         return psi, kappa
 
     def landscape(self, a1, a2, psi1, psi2, kappa, interaction: Interaction):
-        """The (cached) ``dlvo_landscape`` of a quantised parameter set."""
+        """The (cached) felt landscape of a quantised parameter set."""
         q = self.psi_quantum_V
         lr = np.log1p(self.rel_quantum)
         if a2 < a1:
             a1, a2, psi1, psi2 = a2, a1, psi2, psi1
         key = (round(np.log(a1) / lr), round(np.log(a2) / lr), round(psi1 / q), round(psi2 / q),
                round(np.log(kappa) / lr), interaction.hamaker_J, interaction.eps_r, interaction.temperature_K,
-               interaction.h_min_m)
+               interaction.h_min_m, interaction.pair_effects, interaction.cutoff_h_m)
         if key not in self._landscapes:
-            self._landscapes[key] = _dlvo().dlvo_landscape(
-                float(np.exp(key[0] * lr)), float(np.exp(key[1] * lr)), key[2] * q, key[3] * q,
-                float(np.exp(key[4] * lr)), hamaker_J=interaction.hamaker_J, eps_r=interaction.eps_r,
-                temperature_K=interaction.temperature_K, h_min=interaction.h_min_m)
+            kap = float(np.exp(key[4] * lr))
+            pot = felt_potential(interaction, ParticleState(float(np.exp(key[0] * lr)), key[2] * q, kap),
+                                 ParticleState(float(np.exp(key[1] * lr)), key[3] * q, kap))
+            self._landscapes[key] = felt_landscape(pot, K_B * interaction.temperature_K)
         return self._landscapes[key]
 
     def classify(self, frame: Frame) -> Bonds:
@@ -127,7 +168,6 @@ class BondClassifier:
         key = ("bonds", self)
         if key in frame.cache:
             return frame.cache[key]
-        dlvo = _dlvo()
         it = self._inter(frame)
         gap = self.search_gap_m if self.search_gap_m is not None else 0.5 * frame.mean_radius_m
         i, j, _, h = pairs_within_gap(frame, gap)
@@ -138,8 +178,9 @@ class BondClassifier:
         kij = 0.5 * (kap[i] + kap[j])
         if np.any(~np.isfinite(kij)) or np.any(kij <= 0):
             raise InputError(self.kappa_column, "non-positive or non-finite", "kappa > 0 1/m for every particle")
-        e = dlvo.dlvo_energy(h, ai, aj, psi[i], psi[j], kij, hamaker_J=it.hamaker_J, eps_r=it.eps_r,
-                             h_min=it.h_min_m) / kT
+        # each particle carries the pair's mean kappa: the double layer's mixed-pair rule gives kappa_ij
+        pot = felt_potential(it, ParticleState(ai, psi[i], kij), ParticleState(aj, psi[j], kij))
+        e = pot.energy(h) / kT
         bound = e <= -self.bound_kT
         kind = np.zeros(i.size, dtype=np.int8)
         contact = h <= self.contact_gap_factor * 0.5 * (ai + aj)
@@ -162,10 +203,8 @@ class BondClassifier:
             for u, row in enumerate(uniq):
                 ls = self.landscape(float(np.exp(row[0] * lr)), float(np.exp(row[1] * lr)), row[2] * q, row[3] * q,
                                     float(np.exp(row[4] * lr)), it)
-                effective = ls.barrier_kT is not None and ls.barrier_kT >= ls.BARRIER_MIN_KT
-                barrier_h[u] = ls.barrier_h_m if effective else np.nan
-                floc_well[u] = (ls.secondary_minimum_kT is not None
-                                and ls.secondary_minimum_kT <= -ls.SECONDARY_MIN_KT)
+                barrier_h[u] = ls.barrier_h_m if ls.effective_barrier else np.nan
+                floc_well[u] = ls.flocculating_well
             bh = barrier_h[inv]
             hb = h[idx]
             has_barrier = np.isfinite(bh)

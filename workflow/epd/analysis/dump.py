@@ -90,6 +90,14 @@ class Interaction:
     zeta_V: float = DEFAULT_ZETA_V  # noqa: N815
     kappa_per_m: float = DEFAULT_KAPPA_PER_M
     source: str = "defaults"
+    # the pair effects and table cutoff of the run (epd.pair_potential); None: not known (a foreign dump), the
+    # analysis then uses van_der_waals + double_layer, not cut, and says so
+    pair_effects: tuple | None = None  # ((name, ((param, value), ...)), ...)
+    cutoff_h_m: float | None = None
+    # (zeta_V, kappa_per_m) of each state bin and the number of size classes: atom type t is bin
+    # (t - 1) // n_size_classes, the state the pair tables used; None: use the per-atom columns
+    state_bins: tuple | None = None
+    n_size_classes: int = 1
 
     def __post_init__(self):
         for name in ("radius_m", "hamaker_J", "eps_r", "temperature_K", "h_min_m", "kappa_per_m"):
@@ -103,11 +111,26 @@ class Interaction:
     def from_mapping(cls, d: dict, source: str) -> "Interaction":
         keys = {k: d[k] for k in ("radius_m", "hamaker_J", "eps_r", "temperature_K", "h_min_m", "zeta_V", "kappa_per_m")
                 if k in d and d[k] is not None}
-        return cls(**{k: float(v) for k, v in keys.items()}, source=source)
+        pe = d.get("pair_effects")
+        pe = None if pe is None else tuple((n, tuple(sorted(dict(p or {}).items()))) for n, p in dict(pe).items())
+        cut = d.get("cutoff_h_m")
+        bins = d.get("state_bins")
+        return cls(**{k: float(v) for k, v in keys.items()}, source=source, pair_effects=pe,
+                   cutoff_h_m=None if cut is None else float(cut),
+                   state_bins=None if bins is None else tuple((float(z), float(k)) for z, k in bins),
+                   n_size_classes=int(d.get("n_size_classes") or 1))
 
     def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in ("radius_m", "hamaker_J", "eps_r", "temperature_K", "h_min_m",
-                                              "zeta_V", "kappa_per_m", "source")}
+        out = {k: getattr(self, k) for k in ("radius_m", "hamaker_J", "eps_r", "temperature_K", "h_min_m",
+                                             "zeta_V", "kappa_per_m", "source")}
+        out["pair_effects"] = None if self.pair_effects is None else {n: dict(p) for n, p in self.pair_effects}
+        out["cutoff_h_m"] = self.cutoff_h_m
+        out["state_bins"] = None if self.state_bins is None else [list(b) for b in self.state_bins]
+        out["n_size_classes"] = self.n_size_classes
+        from .bonds import potential_description  # noqa: PLC0415 - bonds imports this module
+
+        out["potential"] = potential_description(self)
+        return out
 
 
 @dataclass

@@ -56,6 +56,18 @@ class Effect:
     def to_lammps(self, ctx) -> str:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def pair_terms(self, s1, s2, medium) -> tuple:
+        """Pair interaction terms (:class:`epd.pair_potential.Term`) between particle states s1 and s2.
+
+        The deck tabulates the sum of every effect's terms, the analysis judges bonds with the same sum
+        (epd.pair_potential). Default: none.
+        """
+        return ()
+
+    def wall_terms(self, s, wall, medium) -> tuple:
+        """Sphere-plate terms between a particle state and the cathode (:class:`epd.pair_potential.WallState`)."""
+        return ()
+
     def callback(self, ctx):
         """Handler for the run-time callback, or None (the default: no Python in the time loop)."""
         return None

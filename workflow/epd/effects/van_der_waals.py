@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from ..pair_potential import Term
+from ..physics import dlvo
 from .base import Effect
 
 
@@ -11,7 +13,8 @@ class VanDerWaals(Effect):
     V(h) = -(H/6) [2 a1 a2/(h^2 + 2h(a1+a2)) + 2 a1 a2/(h^2 + 2h(a1+a2) + 4 a1 a2)
     + ln((h^2 + 2h(a1+a2))/(h^2 + 2h(a1+a2) + 4 a1 a2))], h = r - a1 - a2 (m), H = particles.hamaker_J (J).
     Below h_min (numerics.h_min_nm) the force is held at F(h_min) and the energy continued linearly
-    (epd.physics.dlvo). Tables end at numerics.vdw_cutoff_nm (at least). With double_layer, one table per
+    (epd.physics.dlvo). Tables end where the omitted work drops below
+    numerics.cutoff_tolerance_kT (epd.pair_potential). With double_layer, one table per
     type pair holds vdW + EDL; LAMMPS units: r um, E 1e-15 J, F 1e-9 N.
     """
 
@@ -19,3 +22,13 @@ class VanDerWaals(Effect):
 
     def to_lammps(self, ctx) -> str:
         return self.section("pair tables", ctx.dlvo_pair_coeff_lines(owner=self.name))
+
+    def pair_terms(self, s1, s2, medium) -> tuple[Term, ...]:
+        a1, a2, H, hmin = s1.radius_m, s2.radius_m, medium.hamaker_J, medium.h_min_m
+        return (Term(self.name, lambda h: dlvo.vdw_energy(h, a1, a2, H, hmin),
+                     lambda h: dlvo.vdw_force(h, a1, a2, H, hmin)),)
+
+    def wall_terms(self, s, wall, medium) -> tuple[Term, ...]:
+        a, H, hmin = s.radius_m, wall.hamaker_J, medium.h_min_m
+        return (Term(self.name, lambda h: dlvo.vdw_energy_sphere_plate(h, a, H, hmin),
+                     lambda h: dlvo.vdw_force_sphere_plate(h, a, H, hmin)),)

@@ -1,14 +1,16 @@
 # Paper section 4, Fig. 4a: pH 4, 0.2 mA/cm^2, 2 s of current, 300 particles in 2D at a particle
 # area fraction of 0.3 in the zone ahead of the cathode (the diagrams' second axis).
-# Mg(OH)2 3.5 mmol/l. With the paper closure the bulk pair landscape gives a 3.6 kT barrier (coagulated);
-# the paper's boundaries (stable < 0.1, coagulated > 2.7 mmol/l) follow from the same landscape.
-# Numerics are the same in all three: h_min 2 nm keeps a ~300 kT deep (irreversible) primary minimum
-# but presses a 4x softer contact than 0.4 nm, and dt = the smallest limit (dt_safety 1), so 2 s
-# of coagulation take 25 M steps rather than 140 M.
+# Mg(OH)2 8 mmol/l (1/kappa 1.95 nm). Felt bulk pair landscape (the tables as LAMMPS applies them, cutoff rule
+# 0.05 kT): no barrier and no secondary well, the deepest well (-204 kT) at contact: coagulated in the primary
+# minimum. (At 3.5 mM, 1/kappa 2.9 nm, pairs were caught in a 34 kT well at 10 nm behind a 37 kT climb to contact.)
+# The paper's boundaries (stable < 0.1, coagulated > 2.7 mmol/l) follow from the same landscape.
+# Numerics are the same in all three: h_min 2 nm keeps a 58-204 kT deep (irreversible) primary minimum
+# but presses a 4x softer contact than 0.4 nm, and dt = the smallest limit (dt_safety 1); 2 s of
+# coagulation take 56 M steps (dt 3.6e-8 s, the well resolution at 1/kappa 1.95 nm).
 name: paper_coagulated
-description: Paper Fig. 4a, coagulated state (pH 4, 0.2 mA/cm2, Mg(OH)2 3.5 mM, 2 s)
+description: Paper Fig. 4a, coagulated state (pH 4, 0.2 mA/cm2, Mg(OH)2 8 mM, 2 s)
 particles: {count: 300}
-suspension: {ph0: 4.0, mg_mM: 3.5}
+suspension: {ph0: 4.0, mg_mM: 8.0}
 process: {current_density_mA_cm2: 0.2, duration_s: 2.0}
 domain:
   dimension: 2

@@ -1,10 +1,11 @@
 # Paper section 4, Fig. 4a: pH 4, 0.2 mA/cm^2, 2 s of current, 300 particles in 2D at a particle
 # area fraction of 0.3 in the zone ahead of the cathode (the diagrams' second axis).
-# Mg(OH)2 0.5 mmol/l. With the paper closure the bulk pair landscape gives a 178 kT barrier and a 6.6 kT secondary minimum (flocculated);
-# the paper's boundaries (stable < 0.1, coagulated > 2.7 mmol/l) follow from the same landscape.
-# Numerics are the same in all three: h_min 2 nm keeps a ~300 kT deep (irreversible) primary minimum
-# but presses a 4x softer contact than 0.4 nm, and dt = the smallest limit (dt_safety 1), so 2 s
-# of coagulation take 25 M steps rather than 140 M.
+# Mg(OH)2 0.5 mmol/l. Felt bulk pair landscape (the tables as LAMMPS applies them, cutoff rule 0.05 kT): a 177 kT
+# barrier at 3.7 nm and a 6.7 kT secondary well at 41 nm (6.7-7.8 kT over the state bins): flocculated.
+# The paper's boundaries (stable < 0.1, coagulated > 2.7 mmol/l) follow from the same landscape.
+# Numerics are the same in all three: h_min 2 nm keeps a 58-204 kT deep (irreversible) primary minimum
+# but presses a 4x softer contact than 0.4 nm, and dt = the smallest limit (dt_safety 1); 2 s of
+# coagulation take 56 M steps (dt 3.6e-8 s, the well resolution at 1/kappa 1.95 nm).
 name: paper_flocculated
 description: Paper Fig. 4a, flocculated state (pH 4, 0.2 mA/cm2, Mg(OH)2 0.5 mM, 2 s)
 particles: {count: 300}
