@@ -1,0 +1,257 @@
+"""The physical model of a scene, computed once: size classes, state bins, conditions, effects with pair terms."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import lammps_units as U
+from ..constants import K_B
+from ..effects import REGISTRY, Effect, make_effect
+from ..errors import InputError
+from ..pair_potential import (Cutoff, Medium, ParticleState, WallState, pair_potential, sum_pair_terms,
+                              sum_wall_terms, wall_potential)
+from ..physics import electrochem, mobility
+from ..physics.zeta import ZetaCurve
+from ..scene import Scene
+from .limits import _time_step
+from .pair_tables import _build_tables, _cutoffs
+from .placement import _place
+from .wall_tables import _build_wall_tables, _check_wall_dlvo, _wall_params
+
+
+@dataclass(frozen=True)
+class SizeClass:
+    index: int  # 1-based
+    radius_m: float
+    fraction: float
+    gamma: float  # kg/s
+    mass: float  # kg
+    D: float  # noqa: N815 - m^2/s
+
+    @property
+    def group(self) -> str:
+        return f"size_{self.index}"
+
+
+@dataclass(frozen=True)
+class StateBin:
+    index: int  # 0-based
+    ph_lo: float
+    ph_hi: float
+    ph: float
+    zeta_V: float  # noqa: N815
+    kappa_per_m: float
+
+
+# ---------------------------------------------------------------------------------------------
+# the physical model of a scene (everything computed once)
+
+
+@dataclass
+class Model:
+    scene: Scene
+    data: dict
+    names: list
+    integrator: str
+    dim: int
+    classes: list
+    bins: list
+    bin_edges: np.ndarray
+    bulk_bin: int
+    bulk_kappa: float
+    conditions: object
+    zeta_curve: ZetaCurve
+    field_ref_V_m: float  # noqa: N815
+    young_used_Pa: float  # noqa: N815
+    tables: list = field(default_factory=list)
+    table_n: list = field(default_factory=list)
+    table_pairs: list = field(default_factory=list)  # (i, j, keyword, r_cut_um, r_split_um)
+    table_report: dict = field(default_factory=dict)
+    positions_um: np.ndarray | None = None
+    particle_class: np.ndarray | None = None
+    dt_s: float = 0.0
+    dt_limits: dict = field(default_factory=dict)
+    dt_notes: list = field(default_factory=list)
+    contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
+    wall_overlap_frac: float = 0.0  # Hertz overlap under the largest wall load / radius
+    wall_tables: list = field(default_factory=list)  # per type: {"type", "class", "segments": [(kw, r, e, f)], ...}
+    wall_n: list = field(default_factory=list)
+    wall_report: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
+    n_steps: int = 0
+    every: dict = field(default_factory=dict)
+    pair_effects: list = field(default_factory=list)  # effects with pair (and wall) terms, registry order
+    medium: Medium | None = None
+    pair_cutoff: Cutoff | None = None
+    wall_cutoff: Cutoff | None = None
+
+    @property
+    def wall_dlvo(self) -> bool:
+        return "electrode" in self.names and bool(self.scene.effect_parameters("electrode")["dlvo"])
+
+    @property
+    def has_tables(self) -> bool:
+        return bool(self.pair_effects)
+
+    def particle_state(self, t: int) -> ParticleState:
+        """State (radius, zeta, kappa) of atom type t."""
+        b, c = divmod(t - 1, len(self.classes))
+        return ParticleState(self.classes[c].radius_m, self.bins[b].zeta_V, self.bins[b].kappa_per_m)
+
+    def pair_terms(self, ti: int, tj: int):
+        return sum_pair_terms(self.pair_effects, self.particle_state(ti), self.particle_state(tj), self.medium)
+
+    def wall_state(self) -> WallState:
+        zw, H = _wall_params(self)
+        return WallState(zw, H)
+
+    def wall_terms(self, t: int):
+        return sum_wall_terms(self.pair_effects, self.particle_state(t), self.wall_state(), self.medium)
+
+    def felt_pair(self, ti: int, tj: int):
+        """The pair potential of types ti, tj as LAMMPS applies it (cut at the table cutoff)."""
+        return pair_potential(self.pair_effects, self.particle_state(ti), self.particle_state(tj), self.medium,
+                              self.pair_cutoff.h_used_m if self.pair_cutoff else None)
+
+    def felt_wall(self, t: int):
+        return wall_potential(self.pair_effects, self.particle_state(t), self.wall_state(), self.medium,
+                              self.wall_cutoff.h_used_m if self.wall_cutoff else None)
+
+    @property
+    def n_types(self) -> int:
+        return len(self.bins) * len(self.classes)
+
+    def type_id(self, b: int, c: int) -> int:
+        """Atom type of state bin b (0-based) and size class c (1-based)."""
+        return b * len(self.classes) + c
+
+    @property
+    def field_ref_lammps(self) -> float:
+        return float(U.field_to_lammps(self.field_ref_V_m))
+
+    def bulk_drift_charge(self, c: SizeClass) -> float:
+        zeta = self.bins[self.bulk_bin].zeta_V
+        s = self.data["suspension"]
+        mu = float(mobility.electrophoretic_mobility(zeta, self.bulk_kappa, c.radius_m, s["viscosity_Pa_s"],
+                                                     s["eps_r"]))
+        if self.field_ref_V_m == 0:
+            return 0.0
+        return float(U.efield_charge_to_lammps(c.gamma * mu * self.field_ref_V_m, self.field_ref_lammps))
+
+
+# ---------------------------------------------------------------------------------------------
+# electrode: sphere-plate DLVO as fix wall/table
+#
+# Why this design: the wall force depends on the particle's state (zeta, kappa) and radius, which change per
+# particle as the callback reassigns types. LAMMPS' wall fixes act on a group with one table, so the deck writes
+# one table per atom type (state bin x size class, exactly the states the pair tables use) and one group per
+# type. With electrolysis the groups are dynamic, ``group wall_tN dynamic all property i_wall_N``: the callback
+# sets the integer flags i_wall_N = (type == N) together with the type, and LAMMPS refreshes the membership at
+# the start of every step from the flags (a loop over local atoms: no formula is parsed per step, unlike
+# ``dynamic ... var`` or ``fix addforce`` with an atom-style variable, which cost ~35 us/step for 60 atoms, 4x the
+# whole step). The new state acts on the wall from the next step, as on the pairs; the flags are fix
+# property/atom values, so the driver's rewind at chunk boundaries and restarts restore them with the types.
+# Tables are uniform in r (fix wall/table splines the file onto N points evenly spaced between its first and
+# last distance; written with that N and spacing the spline returns the file values at the knots, and LAMMPS
+# interpolates linearly between them), split into near and far tables (two fixes per type, summed) like the
+# pairs, with the kinks (contact + h_min, the split) on knots; N grows until the worst relative force error
+# between knots meets numerics.table_tolerance (|F| floored like the pairs).
+
+
+
+
+def _conditions(data, profile="linear"):
+    s, p = data["suspension"], data["process"]
+    return electrochem.CathodeConditions.from_lab_units(
+        s["ph0"], mg_mM=s["mg_mM"], current_density_mA_cm2=p["current_density_mA_cm2"],
+        temperature_K=s["temperature_K"], closure=s["closure"], profile=profile, eps_r=s["eps_r"])
+
+
+def _wrap_conditions(data, profile):
+    try:
+        return _conditions(data, profile)
+    except InputError as exc:  # name the scene key
+        key = {"ph0": "suspension.ph0", "mg_mol_m3": "suspension.mg_mM"}.get(exc.field, f"suspension.{exc.field}")
+        raise InputError(key, exc.value, exc.allowed) from None
+
+
+def build_model(scene: Scene) -> Model:
+    data = scene.to_dict()
+    names = scene.effect_names
+    s, num = data["suspension"], data["numerics"]
+    T, eta = s["temperature_K"], s["viscosity_Pa_s"]
+    rho = data["particles"]["density_kg_m3"]
+    classes = []
+    for i, sc in enumerate(data["particles"]["size_classes"]):
+        a = sc["radius_nm"] * 1e-9
+        g = float(mobility.stokes_drag(a, eta))
+        classes.append(SizeClass(i + 1, a, sc["fraction"], g, rho * 4.0 / 3.0 * math.pi * a**3, K_B * T / g))
+    zc = data["particles"]["zeta_csv"]
+    zeta_curve = ZetaCurve.default() if zc == "default" else ZetaCurve.from_csv(zc)
+    profile = scene.effect_parameters("electrolysis")["profile"] if "electrolysis" in names else "linear"
+    cond = _wrap_conditions(data, profile)
+    bulk = electrochem.local_state(cond, 0.0, 0.0)
+    bulk_kappa = float(bulk.kappa_per_m)
+    ph0 = s["ph0"]
+    duration = data["process"]["duration_s"]
+    height_m = data["domain"]["size_um"][1] * 1e-6
+    if "electrolysis" in names:
+        lo, hi = electrochem.ph_range(cond, duration, x_max_m=height_m)
+        lo, hi = min(lo, ph0), max(hi, ph0)
+        k = num["state_bins"] if hi - lo > 1e-9 else 1
+        edges = np.linspace(lo, hi, k + 1) if k > 1 else np.array([lo - 0.5, hi + 0.5])
+        # kappa as a function of pH along the model's own history at the surface (pH grows with the
+        # base excess in both closures, so kappa(pH) is single valued)
+        t = duration * np.linspace(0.0, 1.0, 4001) ** 2
+        st = electrochem.local_state(cond, 0.0, t)
+        ph_s, kap_s = np.asarray(st.pH), np.asarray(st.kappa_per_m)
+        order = np.argsort(ph_s)
+        ph_s, kap_s = ph_s[order], kap_s[order]
+        centres = 0.5 * (edges[:-1] + edges[1:]) if k > 1 else np.array([ph0])
+        kap_c = np.interp(centres, ph_s, kap_s) if ph_s[-1] > ph_s[0] else np.full(k, bulk_kappa)
+    else:
+        edges = np.array([ph0 - 0.5, ph0 + 0.5])
+        centres, kap_c = np.array([ph0]), np.array([bulk_kappa])
+    bins = [StateBin(i, float(edges[i]), float(edges[i + 1]), float(centres[i]), float(zeta_curve(centres[i])),
+                     float(kap_c[i])) for i in range(len(centres))]
+    bulk_bin = int(np.clip(np.searchsorted(edges, ph0, side="right") - 1, 0, len(bins) - 1))
+    # reference field: |E| = j/sigma of the bulk, or the drift effect's field
+    field_ref = float(bulk.field_V_m)
+    if "drift" in names:
+        fpar = scene.effect_parameters("drift")["field_V_m"]
+        if fpar != "auto":
+            field_ref = float(fpar)
+        elif not field_ref > 0:
+            raise InputError("process.current_density_mA_cm2", data["process"]["current_density_mA_cm2"],
+                             "> 0 for effect drift with field_V_m: auto (or give effects.drift.field_V_m)")
+    if not math.isfinite(field_ref):
+        field_ref = 0.0
+    young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
+    model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
+                  bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young)
+    model.pair_effects = [e for e in (make_effect(n, scene.effect_parameters(n)) for n in REGISTRY if n in names)
+                          if type(e).pair_terms is not Effect.pair_terms]
+    model.medium = Medium(data["particles"]["hamaker_J"], s["eps_r"], T, num["h_min_nm"] * 1e-9)
+    if model.wall_dlvo:
+        _check_wall_dlvo(model)
+    _cutoffs(model)
+    _time_step(model)
+    _build_tables(model)
+    if model.wall_dlvo:
+        _build_wall_tables(model)
+    _place(model)
+    return model
+
+
+# ---------------------------------------------------------------------------------------------
+# DLVO tables
+
+
+def _pair_state(model, ti, tj):
+    S = len(model.classes)
+    bi, ci = divmod(ti - 1, S)
+    bj, cj = divmod(tj - 1, S)
+    return model.bins[bi], model.classes[ci], model.bins[bj], model.classes[cj]
