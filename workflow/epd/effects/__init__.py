@@ -20,24 +20,44 @@ electrode       fix wall/reflect ylo (+ fix wall/table per atom type, dynamic gr
 
 from __future__ import annotations
 
+import copy
+import importlib
+import pkgutil
+
 from .base import Effect
-from .brownian import Brownian
-from .contact import Contact
-from .double_layer import DoubleLayer
-from .drag import Drag
-from .drift import Drift
-from .electrode import Electrode
-from .electrolysis import Electrolysis
-from .gravity import Gravity
-from .van_der_waals import VanDerWaals
 
-REGISTRY: dict[str, type[Effect]] = {
-    cls.name: cls
-    for cls in (VanDerWaals, DoubleLayer, Contact, Drag, Brownian, Drift, Electrolysis, Gravity, Electrode)
-}
 
-__all__ = ["REGISTRY", "Effect"] + [cls.__name__ for cls in REGISTRY.values()]
+def _discover() -> dict[str, type[Effect]]:
+    """Every Effect subclass defined in a module of this package, by ``order`` (the order of deck sections).
+
+    A new effect is one new module here: nothing else registers it.
+    """
+    for mod in pkgutil.iter_modules(__path__):
+        if mod.name != "base":
+            importlib.import_module(f"{__name__}.{mod.name}")
+    classes: list[type[Effect]] = []
+    stack = list(Effect.__subclasses__())
+    while stack:
+        cls = stack.pop()
+        stack += cls.__subclasses__()
+        if cls.name:
+            classes.append(cls)
+    classes.sort(key=lambda c: (c.order, c.name))
+    names = [c.name for c in classes]
+    dup = {n for n in names if names.count(n) > 1}
+    if dup:
+        raise RuntimeError(f"effect names defined twice: {sorted(dup)}")
+    return {c.name: c for c in classes}
+
+
+REGISTRY: dict[str, type[Effect]] = _discover()
+
+__all__ = ["REGISTRY", "Effect", "make_effect"]
 
 
 def make_effect(name: str, params: dict | None = None) -> Effect:
-    return REGISTRY[name](params)
+    """An effect object by its scene name; ``params`` completed with the declared defaults."""
+    cls = REGISTRY[name]
+    full = {k: copy.deepcopy(f.default) for k, f in cls.parameters.items()}
+    full.update(params or {})
+    return cls(full)

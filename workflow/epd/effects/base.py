@@ -25,6 +25,10 @@ class Effect:
     """Base class. Subclasses set ``name``, ``parameters``, ``requires``/``requires_any``."""
 
     name: ClassVar[str] = ""
+    #: position of the effect's section in a deck (registry order)
+    order: ClassVar[int] = 100
+    #: effects that cannot be in the same scene (alternatives, e.g. two models of one force)
+    excludes: ClassVar[tuple[str, ...]] = ()
     #: typed parameters (scene: ``effects: [{name: {parameter: value}}]``)
     parameters: ClassVar[dict[str, Field]] = {}
     #: other effects this one needs in every integrator
@@ -49,6 +53,10 @@ class Effect:
                     f"effect '{cls.name}' needs effect '{other}' (integrator {integrator})"
                     + (f": {cls.requires_why}" if cls.requires_why else ""),
                 )
+        for other in cls.excludes:
+            if other in names:
+                raise InputError("effects", names, f"effect '{cls.name}' and effect '{other}' are alternatives: "
+                                 "choose one")
         if cls.requires_any and not any(o in names for o in cls.requires_any):
             raise InputError("effects", names, f"effect '{cls.name}' needs one of {', '.join(cls.requires_any)}"
                              + (f": {cls.requires_why}" if cls.requires_why else ""))

@@ -13,6 +13,7 @@ class Brownian(Effect):
     """
 
     name = "brownian"
+    order = 50
     requires = ("drag",)
     requires_why = "the noise amplitude follows from the drag (fluctuation-dissipation)"
 

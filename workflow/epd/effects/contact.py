@@ -18,6 +18,7 @@ class Contact(Effect):
     """
 
     name = "contact"
+    order = 30
     parameters = {
         "friction": F("float", 0.3, "Coulomb friction coefficient mu", "", 0, 10),
         "restitution": F("float", 0.5, "coefficient of restitution (dem only, damping tsuji)", "", 0.01, 1.0),

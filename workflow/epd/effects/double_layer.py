@@ -18,6 +18,7 @@ class DoubleLayer(Effect):
     """
 
     name = "double_layer"
+    order = 20
 
     def to_lammps(self, ctx) -> str:
         lines = ["# state bins (type = bin x size classes + class + 1): pH range, zeta, kappa"]

@@ -14,6 +14,7 @@ class Drag(Effect):
     """
 
     name = "drag"
+    order = 40
 
     def to_lammps(self, ctx) -> str:
         lines = []

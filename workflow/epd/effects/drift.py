@@ -18,6 +18,7 @@ class Drift(Effect):
     """
 
     name = "drift"
+    order = 60
     requires = ("drag",)
     requires_why = "the electrophoretic force gamma mu E drives the drift velocity mu E only against Stokes drag"
     parameters = {

@@ -20,6 +20,7 @@ class Electrode(Effect):
     """
 
     name = "electrode"
+    order = 90
     parameters = {
         "dlvo": F("bool", False, "add the sphere-plate DLVO force of the cathode (needs effect contact)"),
         "zeta_mV": F("float", -30.0, "zeta (diffuse-layer) potential of the cathode in the EDL term; negative: a "

@@ -23,6 +23,7 @@ class Electrolysis(Effect):
     """
 
     name = "electrolysis"
+    order = 70
     requires_any = ("double_layer", "drift")
     requires_why = "the local pH acts on particles only through their double layer or their drift"
     parameters = {

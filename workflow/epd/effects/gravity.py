@@ -15,6 +15,7 @@ class Gravity(Effect):
     """
 
     name = "gravity"
+    order = 80
     parameters = {
         "g_m_s2": F("float", 9.81, "gravitational acceleration", "m/s^2", 0, 1000),
         "direction": F("choice", "-y", "direction of gravity", choices=("-y", "+y")),

@@ -19,6 +19,7 @@ class VanDerWaals(Effect):
     """
 
     name = "van_der_waals"
+    order = 10
 
     def to_lammps(self, ctx) -> str:
         return self.section("pair tables", ctx.dlvo_pair_coeff_lines(owner=self.name))
