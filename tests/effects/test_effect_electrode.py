@@ -118,5 +118,5 @@ def test_run_and_resume_with_the_electrode_dlvo(tmp_path):
 def test_electrode_dlvo_needs_contact_and_a_dlvo_term():
     with pytest.raises(InputError, match="effects.electrode.dlvo.*add effect contact"):
         deck_from("two_particles", particles=ONE["particles"], effects=["van_der_waals", "drag", WALL])
-    with pytest.raises(InputError, match="effects.electrode.dlvo.*van_der_waals and/or double_layer"):
+    with pytest.raises(InputError, match="effects.electrode.dlvo.*an effect with pair terms"):
         deck_from("two_particles", particles=ONE["particles"], effects=["contact", "drag", WALL])

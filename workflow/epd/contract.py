@@ -25,3 +25,6 @@ CALLBACK_FIX = "epd_callback"
 
 DUMP_COLUMNS = ("id", "type", "x", "y", "z", "radius", "q")
 STATE_COLUMNS = ("d_pH", "d_zeta_V", "d_kappa_per_m")  # per-atom state in SI (fix property/atom names)
+
+#: the overdamped integrator style (scene ``integrator.style``); the other is the inertial "dem"
+OVERDAMPED = "brownian"

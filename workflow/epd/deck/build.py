@@ -9,7 +9,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..contract import CALLBACK_FIX, DATA_FILE, DECK_FILE
-from ..effects import REGISTRY, make_effect
 from ..scene import Scene
 from .model import build_model
 from .pair_tables import _table_files
@@ -74,12 +73,7 @@ def build_deck(scene: Scene) -> Deck:
     """Validate the physics of ``scene`` (time step, tables, placement) and generate its deck."""
     model = build_model(scene)
     setup, ctx = _render(model)
-    handlers = []
-    for n in REGISTRY:
-        if n in model.names:
-            h = make_effect(n, scene.effect_parameters(n)).callback(ctx)
-            if h is not None:
-                handlers.append(h)
+    handlers = [h for e in model.effects if (h := e.callback(ctx)) is not None]
     cb = CallbackSpec(CALLBACK_FIX, model.data["numerics"]["callback_interval"], tuple(handlers)) if handlers else None
     files = {DATA_FILE: _data_file(model), **_table_files(model), **_wall_table_files(model)}
     bb = model.bins[model.bulk_bin]

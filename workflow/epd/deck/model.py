@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import lammps_units as U
 from ..constants import K_B
+from ..contract import OVERDAMPED
 from ..effects import REGISTRY, Effect, make_effect
 from ..errors import InputError
 from ..pair_potential import (Cutoff, Medium, ParticleState, WallState, pair_potential, sum_pair_terms,
@@ -19,7 +20,7 @@ from ..scene import Scene
 from .limits import _time_step
 from .pair_tables import _build_tables, _cutoffs
 from .placement import _place
-from .wall_tables import _build_wall_tables, _check_wall_dlvo, _wall_params
+from .wall_tables import _build_wall_tables, _check_wall_dlvo
 
 
 @dataclass(frozen=True)
@@ -83,14 +84,21 @@ class Model:
     warnings: list = field(default_factory=list)
     n_steps: int = 0
     every: dict = field(default_factory=dict)
-    pair_effects: list = field(default_factory=list)  # effects with pair (and wall) terms, registry order
+    effects: list = field(default_factory=list)  # the scene's effects (objects), registry order
+    pair_effects: list = field(default_factory=list)  # those with pair (and wall) terms
+    wall: WallState | None = None  # the cathode as a sphere-plate partner, when an effect asks for wall tables
+    field_max_V_m: float = 0.0  # noqa: N815 - the largest field any particle meets during the run
     medium: Medium | None = None
     pair_cutoff: Cutoff | None = None
     wall_cutoff: Cutoff | None = None
 
     @property
     def wall_dlvo(self) -> bool:
-        return "electrode" in self.names and bool(self.scene.effect_parameters("electrode")["dlvo"])
+        return self.wall is not None
+
+    @property
+    def overdamped(self) -> bool:
+        return self.integrator == OVERDAMPED
 
     @property
     def has_tables(self) -> bool:
@@ -105,8 +113,9 @@ class Model:
         return sum_pair_terms(self.pair_effects, self.particle_state(ti), self.particle_state(tj), self.medium)
 
     def wall_state(self) -> WallState:
-        zw, H = _wall_params(self)
-        return WallState(zw, H)
+        if self.wall is None:
+            raise ValueError("no effect asks for wall tables")
+        return self.wall
 
     def wall_terms(self, t: int):
         return sum_wall_terms(self.pair_effects, self.particle_state(t), self.wall_state(), self.medium)
@@ -131,35 +140,6 @@ class Model:
     @property
     def field_ref_lammps(self) -> float:
         return float(U.field_to_lammps(self.field_ref_V_m))
-
-    def bulk_drift_charge(self, c: SizeClass) -> float:
-        zeta = self.bins[self.bulk_bin].zeta_V
-        s = self.data["suspension"]
-        mu = float(mobility.electrophoretic_mobility(zeta, self.bulk_kappa, c.radius_m, s["viscosity_Pa_s"],
-                                                     s["eps_r"]))
-        if self.field_ref_V_m == 0:
-            return 0.0
-        return float(U.efield_charge_to_lammps(c.gamma * mu * self.field_ref_V_m, self.field_ref_lammps))
-
-
-# ---------------------------------------------------------------------------------------------
-# electrode: sphere-plate DLVO as fix wall/table
-#
-# Why this design: the wall force depends on the particle's state (zeta, kappa) and radius, which change per
-# particle as the callback reassigns types. LAMMPS' wall fixes act on a group with one table, so the deck writes
-# one table per atom type (state bin x size class, exactly the states the pair tables use) and one group per
-# type. With electrolysis the groups are dynamic, ``group wall_tN dynamic all property i_wall_N``: the callback
-# sets the integer flags i_wall_N = (type == N) together with the type, and LAMMPS refreshes the membership at
-# the start of every step from the flags (a loop over local atoms: no formula is parsed per step, unlike
-# ``dynamic ... var`` or ``fix addforce`` with an atom-style variable, which cost ~35 us/step for 60 atoms, 4x the
-# whole step). The new state acts on the wall from the next step, as on the pairs; the flags are fix
-# property/atom values, so the driver's rewind at chunk boundaries and restarts restore them with the types.
-# Tables are uniform in r (fix wall/table splines the file onto N points evenly spaced between its first and
-# last distance; written with that N and spacing the spline returns the file values at the knots, and LAMMPS
-# interpolates linearly between them), split into near and far tables (two fixes per type, summed) like the
-# pairs, with the kinks (contact + h_min, the split) on knots; N grows until the worst relative force error
-# between knots meets numerics.table_tolerance (|F| floored like the pairs).
-
 
 
 
@@ -191,16 +171,17 @@ def build_model(scene: Scene) -> Model:
         classes.append(SizeClass(i + 1, a, sc["fraction"], g, rho * 4.0 / 3.0 * math.pi * a**3, K_B * T / g))
     zc = data["particles"]["zeta_csv"]
     zeta_curve = ZetaCurve.default() if zc == "default" else ZetaCurve.from_csv(zc)
-    profile = scene.effect_parameters("electrolysis")["profile"] if "electrolysis" in names else "linear"
+    effects = [make_effect(n, scene.effect_parameters(n)) for n in REGISTRY if n in names]
+    profile = next((p for e in effects if (p := e.cathode_profile()) is not None), "linear")
     cond = _wrap_conditions(data, profile)
     bulk = electrochem.local_state(cond, 0.0, 0.0)
     bulk_kappa = float(bulk.kappa_per_m)
     ph0 = s["ph0"]
     duration = data["process"]["duration_s"]
     height_m = data["domain"]["size_um"][1] * 1e-6
-    if "electrolysis" in names:
-        lo, hi = electrochem.ph_range(cond, duration, x_max_m=height_m)
-        lo, hi = min(lo, ph0), max(hi, ph0)
+    ranges = [r for e in effects if (r := e.ph_range(cond, duration, height_m)) is not None]
+    if ranges:
+        lo, hi = min([ph0] + [r[0] for r in ranges]), max([ph0] + [r[1] for r in ranges])
         k = num["state_bins"] if hi - lo > 1e-9 else 1
         edges = np.linspace(lo, hi, k + 1) if k > 1 else np.array([lo - 0.5, hi + 0.5])
         # kappa as a function of pH along the model's own history at the surface (pH grows with the
@@ -218,23 +199,24 @@ def build_model(scene: Scene) -> Model:
     bins = [StateBin(i, float(edges[i]), float(edges[i + 1]), float(centres[i]), float(zeta_curve(centres[i])),
                      float(kap_c[i])) for i in range(len(centres))]
     bulk_bin = int(np.clip(np.searchsorted(edges, ph0, side="right") - 1, 0, len(bins) - 1))
-    # reference field: |E| = j/sigma of the bulk, or the drift effect's field
+    # reference field: |E| = j/sigma of the bulk, or the field an effect imposes
     field_ref = float(bulk.field_V_m)
-    if "drift" in names:
-        fpar = scene.effect_parameters("drift")["field_V_m"]
-        if fpar != "auto":
-            field_ref = float(fpar)
-        elif not field_ref > 0:
-            raise InputError("process.current_density_mA_cm2", data["process"]["current_density_mA_cm2"],
-                             "> 0 for effect drift with field_V_m: auto (or give effects.drift.field_V_m)")
+    for e in effects:
+        try:
+            f = e.field_V_m(field_ref)
+        except InputError as exc:
+            raise InputError(exc.field, data["process"]["current_density_mA_cm2"], exc.allowed) from None
+        field_ref = f if f is not None else field_ref
     if not math.isfinite(field_ref):
         field_ref = 0.0
     young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
     model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
                   bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young)
-    model.pair_effects = [e for e in (make_effect(n, scene.effect_parameters(n)) for n in REGISTRY if n in names)
-                          if type(e).pair_terms is not Effect.pair_terms]
+    model.effects = effects
+    model.pair_effects = [e for e in effects if type(e).pair_terms is not Effect.pair_terms]
     model.medium = Medium(data["particles"]["hamaker_J"], s["eps_r"], T, num["h_min_nm"] * 1e-9)
+    model.wall = next((w for e in effects if (w := e.wall_state(model)) is not None), None)
+    model.field_max_V_m = max([field_ref] + [f for e in effects if (f := e.max_field_V_m(model)) is not None])
     if model.wall_dlvo:
         _check_wall_dlvo(model)
     _cutoffs(model)

@@ -145,6 +145,6 @@ def _data_file(model) -> str:
     for i, (p, c) in enumerate(zip(model.positions_um, model.particle_class, strict=True)):
         cl = model.classes[c]
         t = model.type_id(model.bulk_bin, cl.index)
-        q = model.bulk_drift_charge(cl) if "drift" in model.names else 0.0
+        q = sum(qq for e in model.effects if (qq := e.initial_charge(model, cl)) is not None)
         lines.append(f"{i + 1} {t} {p[0]:.12g} {p[1]:.12g} {p[2]:.12g} {2 * cl.radius_m * 1e6:.12g} {rho:.12g} {q:.12g}")
     return "\n".join(lines) + "\n"

@@ -9,9 +9,8 @@ import numpy as np
 
 from .. import __version__
 from .. import lammps_units as U
-from ..contract import (DATA_FILE, DUMP_COLUMNS, DUMP_FILE, DUMP_ID, STATE_COLUMNS, TABLE_FILE, TABLE_FILE_FAR,
+from ..contract import (DATA_FILE, DUMP_COLUMNS, DUMP_FILE, DUMP_ID, TABLE_FILE, TABLE_FILE_FAR,
                         WALL_TABLE_FILE, WALL_TABLE_FILE_FAR)
-from ..effects import REGISTRY, make_effect
 from .wall_tables import wall_range_um
 
 if TYPE_CHECKING:
@@ -30,6 +29,11 @@ def _fmt(v) -> str:
     return f"{float(v):.15g}"
 
 
+def _section(title: str, lines: list[str]) -> str:
+    """A deck section the deck itself writes (not an effect's)."""
+    return "\n".join(["", "#" + "-" * 78, f"# {title}", "#" + "-" * 78] + lines)
+
+
 def _banner(title: str) -> str:
     return "\n" + "#" * 80 + f"\n# {title}\n" + "#" * 80 + "\n"
 
@@ -42,24 +46,29 @@ class DeckContext:
         self.resume_step = resume_step
         self.resume = resume_step > 0
         self.variables: list[tuple[str, str, str]] = []
-        self._var_names: set = set()
+        self._var_values: dict[str, str] = {}
         self.initial: list[str] = []
         self.properties: list[str] = []
         self.lmp = U
 
-    def __getattr__(self, item):  # delegate to the model (data, names, classes, bins, ...)
-        return getattr(self.model, item)
-
     @property
     def pair_hybrid(self) -> bool:
-        return bool(self.model.tables) and ("contact" in self.model.names or self.model.table_report.get("split"))
+        """The tables share pair_style hybrid/overlay (with other pair styles, or near and far tables)."""
+        other = any(e.pair_styles for e in self.model.effects)
+        return bool(self.model.tables) and (other or bool(self.model.table_report.get("split")))
 
     def var(self, name: str, value, comment: str = "") -> str:
+        """``${name}`` of a deck variable; a name registered twice must have the same value (else ValueError)."""
         if not re.match(r"^[A-Za-z0-9_]+$", name):
-            raise ValueError(name)
-        if name not in self._var_names:
-            self._var_names.add(name)
-            self.variables.append((name, _fmt(value), comment))
+            raise ValueError(f"deck variable name {name!r}: letters, digits and _ only")
+        text = _fmt(value)
+        if name in self._var_values:
+            if self._var_values[name] != text:
+                raise ValueError(f"deck variable {name} registered twice with different values "
+                                 f"({self._var_values[name]} and {text})")
+        else:
+            self._var_values[name] = text
+            self.variables.append((name, text, comment))
         return "${" + name + "}"
 
     def seed(self, k: int) -> int:
@@ -72,12 +81,15 @@ class DeckContext:
     def add_property(self, lines):
         self.properties += list(lines)
 
-    def dlvo_pair_coeff_lines(self, owner: str) -> list[str]:
+    def pair_table_lines(self) -> list[str]:
+        """The pair tables: the sum of every pair term, one table per type pair (pair_coeff lines)."""
         m = self.model
-        if not m.pair_effects or owner != m.pair_effects[0].name:  # the first pair effect writes the tables
-            return []
         rep = m.table_report
-        lines = [f"# {rep['n_tables']} tables ({TABLE_FILE}" + (f" near, {TABLE_FILE_FAR} far" if rep["split"] else "")
+        lines = [f"# sum of the pair terms of: {', '.join(e.name for e in m.pair_effects)}",
+                 "# state bins (type = bin x size classes + class): pH range, zeta, kappa"]
+        lines += [f"#   bin {b.index}: pH {b.ph_lo:.4f}..{b.ph_hi:.4f} (centre {b.ph:.4f}) zeta = "
+                  f"{b.zeta_V * 1e3:.4f} mV, 1/kappa = {1e9 / b.kappa_per_m:.4f} nm" for b in m.bins]
+        lines += [f"# {rep['n_tables']} tables ({TABLE_FILE}" + (f" near, {TABLE_FILE_FAR} far" if rep["split"] else "")
                  + f"), N = {rep['points']}, worst relative force error {rep['max_rel_force_error']:.3e} "
                  f"(tolerance {rep['tolerance']:g}, |F| floor {rep['force_floor_N']:.3e} N)",
                  "# pair_coeff type_i type_j " + ("table <instance> " if rep["split"] else
@@ -95,11 +107,11 @@ class DeckContext:
                 lines.append(f"pair_coeff {ti} {tj} {sub}{TABLE_FILE} {kw} {rcv}")
         return lines
 
-    def wall_table_lines(self, params) -> list[str]:
-        """Groups (one per atom type) and fix wall/table commands of the electrode's sphere-plate DLVO."""
+    def wall_table_lines(self) -> list[str]:
+        """Groups (one per atom type) and fix wall/table commands of the sphere-plate terms at the cathode."""
         m = self.model
         rep = m.wall_report
-        dynamic = "electrolysis" in m.names
+        dynamic = any(e.retypes_particles for e in m.effects)
         split = rep["split"]
         lines = [f"# sphere-plate DLVO: cathode zeta {rep['zeta_wall_V'] * 1e3:g} mV, Hamaker {rep['hamaker_J']:.4g} J; "
                  f"{rep['n_tables']} tables ({WALL_TABLE_FILE}" + (f" near, {WALL_TABLE_FILE_FAR} far" if split else "")
@@ -142,8 +154,8 @@ def _pair_style(ctx) -> list[str]:
         styles += [f"table linear {ctx.var('table_n_near', n[0], 'points of the near tables')}",
                    f"table linear {ctx.var('table_n_far', n[1], 'points of the far tables')}"] if len(n) == 2 else \
             [f"table linear {ctx.var('table_n', n[0], 'points per table')}"]
-    if "contact" in m.names:
-        styles.append("granular")
+    for e in m.effects:
+        styles += list(e.pair_styles)
     if not styles:
         return ["# no pair interaction in this scene"]
     if len(styles) == 1:
@@ -153,9 +165,9 @@ def _pair_style(ctx) -> list[str]:
 
 def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tuple[str, DeckContext]:
     ctx = DeckContext(model, resume_step)
-    d, names = model.data, model.names
+    d = model.data
     dim = model.dim
-    effects = [make_effect(n, model.scene.effect_parameters(n)) for n in REGISTRY if n in names]
+    effects = model.effects
     v = ctx.var
     # settings
     dt = v("dt", U.time_to_lammps(model.dt_s), f"time step (us) = {model.dt_s:.6g} s")
@@ -168,12 +180,16 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     else:
         settings += [f"read_restart {resume}"]
     settings += [f"neighbor {skin} bin", "neigh_modify delay 0 every 1 check yes"]
-    if "contact" in names:
-        settings.append("comm_modify vel yes  # granular contact needs ghost velocities")
+    if any(e.needs_ghost_velocities for e in effects):
+        settings.append("comm_modify vel yes  # a pair style needs ghost velocities")
     settings.append(f"timestep {dt}")
     body = [_banner("settings") + "\n".join(settings)]
     # force model (effects render first: they register variables and initial commands)
     force = [_banner("force model (one section per effect)"), "\n".join(_pair_style(ctx))]
+    if model.tables:
+        force.append(_section("pair tables", ctx.pair_table_lines()))
+    if model.wall_tables:
+        force.append(_section("electrode tables (sphere-plate terms)", ctx.wall_table_lines()))
     force += [e.to_lammps(ctx) for e in effects]
     # particles
     part = []
@@ -190,8 +206,8 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     # fixes
     fx = []
     T = v("temperature", d["suspension"]["temperature_K"], "K")
-    if model.integrator == "brownian":
-        rng = "gaussian" if "brownian" in names else "none"
+    if model.overdamped:
+        rng = "gaussian" if any(e.thermal_noise for e in effects) else "none"
         fx.append(f"# overdamped Stokes dynamics, noise {'on' if rng == 'gaussian' else 'off (rng none: deterministic)'}")
         for c in model.classes:
             g = v(f"gamma_s{c.index}", U.drag_to_lammps(c.gamma), "")
@@ -200,14 +216,15 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     else:
         fx.append("# inertial DEM (paper Eqs. 1-3): velocity Verlet for translation and rotation")
         fx.append("fix integrate all nve/sphere")
+    closed = any(e.closes_cathode for e in effects)
     fx.append("# domain: x" + (" and z" if dim == 3 else "") + " periodic, reflecting wall at the top y = Ly"
-              + ("" if "electrode" in names else " and at y = 0 (no electrode effect)"))
-    fx.append("fix domain_walls all wall/reflect yhi EDGE" + ("" if "electrode" in names else " ylo EDGE"))
+              + ("" if closed else " and at y = 0 (no effect provides the cathode)"))
+    fx.append("fix domain_walls all wall/reflect yhi EDGE" + ("" if closed else " ylo EDGE"))
     if dim == 2:
         fx.append("fix planar all enforce2d")
     body.append(_banner("fixes: integrator and domain") + "\n".join(fx))
     # output
-    cols = " ".join(DUMP_COLUMNS + (STATE_COLUMNS if "electrolysis" in names else ()))
+    cols = " ".join(DUMP_COLUMNS + tuple(c for e in effects for c in e.dump_columns))
     out = [f"compute_modify thermo_temp extra/dof {dim}  # the default; read_restart would keep 3 in 2D",
            f"thermo {v('thermo_every', model.every['thermo'], 'steps')}",
            "thermo_style custom step time atoms pe ke",
@@ -235,10 +252,8 @@ def _header(model: Model, resume) -> str:
              f"time step {model.dt_s:.4g} s, {model.n_steps} steps; limits:"]
     lines += [f"  {k}: {val:.3e} s" for k, val in model.dt_limits.items()] or ["  (none)"]
     lines += [f"  {n}" for n in model.dt_notes]
-    if "contact" in model.names:
-        s = d["numerics"]["contact_softening"]
-        lines.append(f"CONTACT SOFTENING: Young's modulus {d['particles']['young_GPa']:g} GPa x {s:g} = "
-                     f"{model.young_used_Pa / 1e9:.4g} GPa" + (" (true stiffness)" if s == 1 else ""))
+    for e in model.effects:
+        lines += e.header_lines(model)
     if model.tables:
         r = model.table_report
         lines.append(f"DLVO tables: {r['n_tables']} type pairs x N = {r['points']}, worst relative force error "

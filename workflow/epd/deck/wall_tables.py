@@ -18,28 +18,38 @@ if TYPE_CHECKING:
     from .model import Model
 
 
+# ---------------------------------------------------------------------------------------------
+# electrode: sphere-plate DLVO as fix wall/table
+#
+# Why this design: the wall force depends on the particle's state (zeta, kappa) and radius, which change per
+# particle as the callback reassigns types. LAMMPS' wall fixes act on a group with one table, so the deck writes
+# one table per atom type (state bin x size class, exactly the states the pair tables use) and one group per
+# type. With electrolysis the groups are dynamic, ``group wall_tN dynamic all property i_wall_N``: the callback
+# sets the integer flags i_wall_N = (type == N) together with the type, and LAMMPS refreshes the membership at
+# the start of every step from the flags (a loop over local atoms: no formula is parsed per step, unlike
+# ``dynamic ... var`` or ``fix addforce`` with an atom-style variable, which cost ~35 us/step for 60 atoms, 4x the
+# whole step). The new state acts on the wall from the next step, as on the pairs; the flags are fix
+# property/atom values, so the driver's rewind at chunk boundaries and restarts restore them with the types.
+# Tables are uniform in r (fix wall/table splines the file onto N points evenly spaced between its first and
+# last distance; written with that N and spacing the spline returns the file values at the knots, and LAMMPS
+# interpolates linearly between them), split into near and far tables (two fixes per type, summed) like the
+# pairs, with the kinks (contact + h_min, the split) on knots; N grows until the worst relative force error
+# between knots meets numerics.table_tolerance (|F| floored like the pairs).
+
+
 def _wall_params(model) -> tuple[float, float]:
     """(zeta of the cathode in V, Hamaker constant in J)."""
-    p = model.scene.effect_parameters("electrode")
-    H = model.data["particles"]["hamaker_J"] if p["hamaker_J"] == "auto" else float(p["hamaker_J"])
-    return p["zeta_mV"] * 1e-3, H
+    return model.wall.zeta_V, model.wall.hamaker_J
 
 
 MAX_GROUPS = 32  # LAMMPS' limit on groups (all, size classes, electrode groups)
 
 
 def _check_wall_dlvo(model) -> None:
-    names = model.names
-    if "contact" not in names:
-        raise InputError("effects.electrode.dlvo", True, "false, or add effect contact: the Hertz wall contact "
-                         "holds particles against the sphere-plate attraction (without it they sink into the cathode)")
-    if not model.pair_effects:
-        raise InputError("effects.electrode.dlvo", True, "false, or add effect van_der_waals and/or double_layer "
-                         "(the sphere-plate terms follow the pair terms the scene has)")
     n_groups = 1 + len(model.classes) + model.n_types
     if n_groups > MAX_GROUPS:
         raise InputError("numerics.state_bins", model.data["numerics"]["state_bins"],
-                         f"<= {(MAX_GROUPS - 1 - len(model.classes)) // len(model.classes)} with effects.electrode.dlvo "
+                         f"<= {(MAX_GROUPS - 1 - len(model.classes)) // len(model.classes)} with wall tables "
                          f"and {len(model.classes)} size classes: one LAMMPS group per atom type, LAMMPS allows "
                          f"{MAX_GROUPS} groups")
 

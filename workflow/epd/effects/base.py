@@ -15,10 +15,23 @@ when LAMMPS runs), and explicit requirements on other effects. An effect contrib
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import ClassVar
 
 from ..errors import InputError
 from ..scene import Field
+
+
+@dataclass(frozen=True)
+class Loads:
+    """What the deck knows before the limits: the push on a particle (N, the sum of ``max_load_N``), the largest
+    pair and wall attractions (N), and whether the primary minimum at a pair / at the wall is reachable."""
+
+    push_N: float  # noqa: N815
+    pair_attraction_N: float  # noqa: N815
+    pair_reachable: bool
+    wall_attraction_N: float  # noqa: N815
+    wall_reachable: bool
 
 
 class Effect:
@@ -61,8 +74,60 @@ class Effect:
             raise InputError("effects", names, f"effect '{cls.name}' needs one of {', '.join(cls.requires_any)}"
                              + (f": {cls.requires_why}" if cls.requires_why else ""))
 
-    def to_lammps(self, ctx) -> str:  # pragma: no cover - abstract
-        raise NotImplementedError
+    def to_lammps(self, ctx) -> str:
+        """The effect's deck section. Default: its formula only (an effect with pair terms is in the tables)."""
+        return self.section("pair terms (summed into the pair tables)", [])
+
+    # --- what an effect tells the deck (every hook optional; the deck sums or collects them) ---------------
+    #: pair styles besides the tables (pair_style hybrid/overlay sums them), e.g. ("granular",)
+    pair_styles: ClassVar[tuple[str, ...]] = ()
+    #: the effect's pair style needs ghost velocities (comm_modify vel yes)
+    needs_ghost_velocities: ClassVar[bool] = False
+    #: thermal noise in the integrator (fix brownian rng gaussian)
+    thermal_noise: ClassVar[bool] = False
+    #: the effect provides the cathode boundary at y = 0 (the deck then closes only the top)
+    closes_cathode: ClassVar[bool] = False
+    #: extra per-atom dump columns
+    dump_columns: ClassVar[tuple[str, ...]] = ()
+    #: the effect changes atom types during the run (state bins): type-dependent groups must be dynamic
+    retypes_particles: ClassVar[bool] = False
+
+    def cathode_profile(self) -> str | None:
+        """The concentration profile of the cathode model the effect drives, or None."""
+        return None
+
+    def ph_range(self, conditions, duration_s: float, height_m: float) -> tuple[float, float] | None:
+        """The pH range the effect makes the suspension reach (state bins), or None (the bulk pH only)."""
+        return None
+
+    def field_V_m(self, bulk_field_V_m: float) -> float | None:  # noqa: N802
+        """The reference field the effect imposes (V/m), or None."""
+        return None
+
+    def max_field_V_m(self, model) -> float | None:  # noqa: N802
+        """The largest local field the effect produces during the run (V/m), or None."""
+        return None
+
+    def max_load_N(self, model) -> float:  # noqa: N802
+        """The largest compressive push on one particle from this effect (N): sets the contact load."""
+        return 0.0
+
+    def dt_limits(self, model, loads) -> dict[str, float]:
+        """Time-step limits (s) by name; ``loads``: the deck's :class:`Loads`. May add ``model.dt_notes``."""
+        return {}
+
+    def header_lines(self, model) -> list[str]:
+        """Lines for the deck header (what a reader must know, e.g. a softened contact)."""
+        return []
+
+    def initial_charge(self, model, size_class) -> float | None:
+        """LAMMPS charge of a particle of ``size_class`` in the bulk state, or None."""
+        return None
+
+    def wall_state(self, model):
+        """The cathode as a sphere-plate partner (:class:`epd.pair_potential.WallState`) when the effect asks for
+        wall tables of the pair terms, else None."""
+        return None
 
     def pair_terms(self, s1, s2, medium) -> tuple:
         """Pair interaction terms (:class:`epd.pair_potential.Term`) between particle states s1 and s2.

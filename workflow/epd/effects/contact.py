@@ -2,8 +2,20 @@
 
 from __future__ import annotations
 
+import numpy as np
+
+from ..constants import K_B
+from ..errors import InputError
+from ..physics import contact
 from ..scene import F
 from .base import Effect
+
+
+OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under the largest load
+
+
+def _has_cathode(model) -> bool:
+    return any(e.closes_cathode for e in model.effects)
 
 
 class Contact(Effect):
@@ -18,6 +30,8 @@ class Contact(Effect):
     """
 
     name = "contact"
+    pair_styles = ("granular",)
+    needs_ghost_velocities = True  # granular contact needs ghost velocities
     order = 30
     parameters = {
         "friction": F("float", 0.3, "Coulomb friction coefficient mu", "", 0, 10),
@@ -26,10 +40,11 @@ class Contact(Effect):
 
     def model_args(self, ctx) -> str:
         v = ctx.var
-        E = v("contact_E", ctx.lmp.pressure_to_lammps(ctx.young_used_Pa), "softened Young's modulus (1e3 Pa)")
-        nu = v("contact_nu", ctx.data["particles"]["poisson"], "Poisson ratio")
+        m = ctx.model
+        E = v("contact_E", ctx.lmp.pressure_to_lammps(m.young_used_Pa), "softened Young's modulus (1e3 Pa)")
+        nu = v("contact_nu", m.data["particles"]["poisson"], "Poisson ratio")
         mu = v("contact_mu", self.params["friction"], "friction coefficient")
-        if ctx.integrator == "dem":
+        if not m.overdamped:
             e = v("contact_e", self.params["restitution"], "coefficient of restitution (damping tsuji)")
             return f"hertz/material {E} {e} {nu} tangential mindlin NULL 1.0 {mu} damping tsuji"
         zero = v("contact_damping", 0.0, "no normal/tangential damping: overdamped dynamics")
@@ -40,7 +55,64 @@ class Contact(Effect):
         sub = "granular " if ctx.pair_hybrid else ""
         lines = ["# pair_coeff * * [granular] hertz/material E damping nu tangential mindlin k_t x_gamma_t mu",
                  f"pair_coeff * * {sub}{args}"]
-        if "electrode" in ctx.names:
+        if _has_cathode(ctx.model):
             lines += ["# the cathode plane y = 0: same contact model (wall of the particle material)",
                       f"fix cathode_contact all wall/gran granular {args} yplane 0.0 NULL"]
         return self.section("Hertz contact", lines)
+
+    def header_lines(self, model) -> list[str]:
+        d = model.data
+        sft = d["numerics"]["contact_softening"]
+        return [f"CONTACT SOFTENING: Young's modulus {d['particles']['young_GPa']:g} GPa x {sft:g} = "
+                f"{model.young_used_Pa / 1e9:.4g} GPa" + (" (true stiffness)" if sft == 1 else "")]
+
+    def dt_limits(self, model, loads) -> dict[str, float]:
+        """Hertz limits at the overlap where the contact balances the largest load; refuses contacts softer than
+        the tables reach (LAMMPS would stop mid-run with "Pair distance < table inner cutoff")."""
+        d, num = model.data, model.data["numerics"]
+        T = d["suspension"]["temperature_K"]
+        amin = min(c.radius_m for c in model.classes)
+        gmin = min(c.gamma for c in model.classes)
+        mmin = min(c.mass for c in model.classes)
+        thermal = K_B * T / (amin * 1e-2)
+        load = loads.push_N + (loads.pair_attraction_N if loads.pair_reachable else 0.0) + thermal
+        load_w = loads.push_N + (loads.wall_attraction_N if loads.wall_reachable else 0.0) + thermal
+        e_star = float(contact.effective_modulus(model.young_used_Pa, d["particles"]["poisson"]))
+        k_c = 0.0
+        for R, ld in ([(amin / 2.0, load)] + ([(amin, load_w)] if _has_cathode(model) else [])):
+            delta = float(contact.hertz_overlap_for_force(ld, e_star, R))
+            k_c = max(k_c, float(contact.hertz_stiffness(delta, e_star, R)))
+            if R == amin / 2.0:
+                model.contact_overlap_frac = delta / (2.0 * amin)
+            else:
+                model.wall_overlap_frac = delta / amin
+        if model.wall_dlvo:
+            model.dt_notes.append(f"electrode: load {load_w:.3e} N"
+                                  f"{' (+ sphere-plate attraction)' if loads.wall_reachable else ''}, Hertz overlap "
+                                  f"{100 * model.wall_overlap_frac:.3g} % of the radius")
+        model.dt_notes.append(
+            f"Hertz stiffness {k_c:.3e} N/m at the load {load:.3e} N (push {loads.push_N:.3e} N"
+            f"{', + DLVO attraction' if loads.pair_reachable else ', primary minimum behind a barrier'}); overlap "
+            f"{100 * model.contact_overlap_frac:.3g} % of the contact distance")
+        inner = num["table_inner_overlap"]
+        if model.has_tables and OVERLAP_MARGIN * model.contact_overlap_frac > inner:
+            need = num["contact_softening"] * (OVERLAP_MARGIN * model.contact_overlap_frac / inner) ** 1.5
+            raise InputError("numerics.contact_softening", num["contact_softening"],
+                             f">= {need:.2g}: the Hertz overlap under the largest load ({load:.3g} N"
+                             f"{', DLVO attraction in the primary minimum' if loads.pair_reachable else ''}) is "
+                             f"{100 * model.contact_overlap_frac:.3g} % of the contact distance, deeper than "
+                             f"numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = {100 * inner / OVERLAP_MARGIN:.3g} %"
+                             f"; stiffen the contact or raise table_inner_overlap to "
+                             f">= {OVERLAP_MARGIN * model.contact_overlap_frac:.2g} (more table points)")
+        if model.wall_dlvo and OVERLAP_MARGIN * model.wall_overlap_frac > 2.0 * inner:
+            need = num["contact_softening"] * (OVERLAP_MARGIN * model.wall_overlap_frac / (2.0 * inner)) ** 1.5
+            raise InputError("numerics.contact_softening", num["contact_softening"],
+                             f">= {need:.2g}: the Hertz overlap with the cathode under the largest load ({load_w:.3g} N"
+                             f"{', sphere-plate DLVO attraction' if loads.wall_reachable else ''}) is "
+                             f"{100 * model.wall_overlap_frac:.3g} % of the radius, deeper than the electrode tables "
+                             f"reach (2 x numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = "
+                             f"{200 * inner / OVERLAP_MARGIN:.3g} %); stiffen the contact or raise table_inner_overlap "
+                             f"to >= {OVERLAP_MARGIN * model.wall_overlap_frac / 2:.2g}")
+        if model.overdamped:
+            return {"overdamped contact gamma/k_Hertz": float(contact.overdamped_dt_limit(gmin, k_c))}
+        return {"inertial contact sqrt(m/k_Hertz)": float(np.sqrt(mmin / k_c))}

@@ -20,17 +20,6 @@ class DoubleLayer(Effect):
     name = "double_layer"
     order = 20
 
-    def to_lammps(self, ctx) -> str:
-        lines = ["# state bins (type = bin x size classes + class + 1): pH range, zeta, kappa"]
-        for b in ctx.bins:
-            lines.append(f"#   bin {b.index}: pH {b.ph_lo:.4f}..{b.ph_hi:.4f} (centre {b.ph:.4f}) zeta = "
-                         f"{b.zeta_V * 1e3:.4f} mV, 1/kappa = {1e9 / b.kappa_per_m:.4f} nm")
-        if "van_der_waals" in ctx.names:
-            lines.append("# the EDL term is included in the tables of effect van_der_waals (one table per type pair)")
-        else:
-            lines += ctx.dlvo_pair_coeff_lines(owner=self.name)
-        return self.section("screened electrostatics", lines)
-
     def pair_terms(self, s1, s2, medium) -> tuple[Term, ...]:
         a1, a2, eps, hmin = s1.radius_m, s2.radius_m, medium.eps_r, medium.h_min_m
         p1, p2 = s1.zeta_V, s2.zeta_V

@@ -17,14 +17,21 @@ class Drag(Effect):
     order = 40
 
     def to_lammps(self, ctx) -> str:
+        m = ctx.model
+        noise = any(e.thermal_noise for e in m.effects)
         lines = []
-        for c in ctx.classes:
+        for c in m.classes:
             g = ctx.var(f"gamma_s{c.index}", ctx.lmp.drag_to_lammps(c.gamma), f"6 pi eta a, size class {c.index} "
                         "(pg/us)")
-            if ctx.integrator == "dem" and "brownian" not in ctx.names:
+            if not m.overdamped and not noise:
                 lines.append(f"fix drag_s{c.index} {c.group} viscous {g}")
-        if ctx.integrator == "brownian":
+        if m.overdamped:
             lines.append("# applied by fix integrate_s* (fix brownian gamma_t) in the fixes section")
-        elif "brownian" in ctx.names:
-            lines.append("# applied with the thermal noise by fix noise_s* (fix langevin), effect brownian")
+        elif noise:
+            lines.append("# applied with the thermal noise by fix noise_s* (fix langevin)")
         return self.section("Stokes drag", lines)
+
+    def dt_limits(self, model, loads) -> dict[str, float]:
+        if model.overdamped:
+            return {}
+        return {"inertial drag 2m/gamma": 2.0 * min(c.mass for c in model.classes) / max(c.gamma for c in model.classes)}

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from ..errors import InputError
+from ..pair_potential import WallState
 from ..scene import F
 from .base import Effect
 
@@ -30,8 +32,24 @@ class Electrode(Effect):
                        "particles.hamaker_J", "J", 0, 1e-18),
     }
 
+    closes_cathode = True
+
     def to_lammps(self, ctx) -> str:
         lines = ["fix cathode all wall/reflect ylo EDGE"]
         if self.params["dlvo"]:
-            lines += ctx.wall_table_lines(self.params)
+            lines.append("# sphere-plate DLVO: see the section 'electrode tables' (the sum of the pair effects' "
+                         "wall terms)")
         return self.section("cathode wall", lines)
+
+    def wall_state(self, model):
+        if not self.params["dlvo"]:
+            return None
+        if "contact" not in model.names:
+            raise InputError("effects.electrode.dlvo", True, "false, or add effect contact: the Hertz wall contact "
+                             "holds particles against the sphere-plate attraction (without it they sink into the "
+                             "cathode)")
+        if not model.pair_effects:
+            raise InputError("effects.electrode.dlvo", True, "false, or add an effect with pair terms (van_der_waals, "
+                             "double_layer, ...): the sphere-plate terms follow the pair terms the scene has")
+        H = model.data["particles"]["hamaker_J"] if self.params["hamaker_J"] == "auto" else float(self.params["hamaker_J"])
+        return WallState(self.params["zeta_mV"] * 1e-3, H)

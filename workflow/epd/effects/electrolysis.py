@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import lammps_units as U
+from ..contract import STATE_COLUMNS
 from ..physics import electrochem, mobility
 from ..scene import F
 from .base import Effect
@@ -26,26 +27,40 @@ class Electrolysis(Effect):
     order = 70
     requires_any = ("double_layer", "drift")
     requires_why = "the local pH acts on particles only through their double layer or their drift"
+    dump_columns = STATE_COLUMNS
+    retypes_particles = True
     parameters = {
         "profile": F("choice", "linear", "base profile: Eq. 13 (linear Nernst layer) or the exact ierfc solution",
                      choices=tuple(electrochem.PROFILES)),
     }
 
     def to_lammps(self, ctx) -> str:
-        every = ctx.var("callback_every", ctx.data["numerics"]["callback_interval"], "steps between callbacks")
-        ph0 = ctx.var("state_pH0", ctx.data["suspension"]["ph0"], "bulk pH")
-        z0 = ctx.var("state_zeta0", ctx.bins[ctx.bulk_bin].zeta_V, "bulk zeta (V)")
-        k0 = ctx.var("state_kappa0", ctx.bulk_kappa, "bulk kappa (1/m)")
+        m = ctx.model
+        every = ctx.var("callback_every", m.data["numerics"]["callback_interval"], "steps between callbacks")
+        ph0 = ctx.var("state_pH0", m.data["suspension"]["ph0"], "bulk pH")
+        z0 = ctx.var("state_zeta0", m.bins[m.bulk_bin].zeta_V, "bulk zeta (V)")
+        k0 = ctx.var("state_kappa0", m.bulk_kappa, "bulk kappa (1/m)")
         ctx.add_property(["fix epd_state all property/atom d_pH d_zeta_V d_kappa_per_m ghost yes"])
         ctx.add_initial([f"set group all d_pH {ph0}", f"set group all d_zeta_V {z0}",
                          f"set group all d_kappa_per_m {k0}"])
-        lines = [f"# closure {ctx.data['suspension']['closure']}, profile {self.params['profile']}; pH range "
-                 f"{ctx.bins[0].ph_lo:.4f}..{ctx.bins[-1].ph_hi:.4f} in {len(ctx.bins)} bins",
+        lines = [f"# closure {m.data['suspension']['closure']}, profile {self.params['profile']}; pH range "
+                 f"{m.bins[0].ph_lo:.4f}..{m.bins[-1].ph_hi:.4f} in {len(m.bins)} bins",
                  f"fix epd_callback all external pf/callback {every} 1"]
         return self.section("cathode pH model (Python callback)", lines)
 
     def callback(self, ctx):
         return StateHandler.from_context(ctx)
+
+    def cathode_profile(self) -> str | None:
+        return str(self.params["profile"])
+
+    def ph_range(self, conditions, duration_s: float, height_m: float) -> tuple[float, float] | None:
+        lo, hi = electrochem.ph_range(conditions, duration_s, x_max_m=height_m)
+        return float(lo), float(hi)
+
+    def max_field_V_m(self, model) -> float | None:  # noqa: N802
+        t = model.data["process"]["duration_s"] * np.linspace(0, 1, 201) ** 2
+        return float(np.max(electrochem.local_state(model.conditions, 0.0, t).field_V_m))
 
 
 class StateHandler:
@@ -67,10 +82,11 @@ class StateHandler:
 
     @classmethod
     def from_context(cls, ctx):
-        return cls(ctx.conditions, ctx.zeta_curve, ctx.bin_edges, len(ctx.classes), [c.radius_m for c in ctx.classes],
-                   [c.gamma for c in ctx.classes], ctx.field_ref_lammps if ctx.field_ref_lammps else 1.0,
-                   "drift" in ctx.names, ctx.data["suspension"]["viscosity_Pa_s"], ctx.data["suspension"]["eps_r"],
-                   ctx.model.n_types if ctx.model.wall_tables else 0)
+        m = ctx.model
+        return cls(m.conditions, m.zeta_curve, m.bin_edges, len(m.classes), [c.radius_m for c in m.classes],
+                   [c.gamma for c in m.classes], m.field_ref_lammps if m.field_ref_lammps else 1.0,
+                   "drift" in m.names, m.data["suspension"]["viscosity_Pa_s"], m.data["suspension"]["eps_r"],
+                   m.n_types if m.wall_tables else 0)
 
     def state(self, y_m, t_s, radius_m):
         """(type, q, pH, zeta_V, kappa_per_m) for atoms at heights y_m (m) at time t_s (s)."""
@@ -84,8 +100,8 @@ class StateHandler:
         typ = (b * self.n_classes + c + 1).astype(np.int32)
         q = np.zeros_like(ph)
         if self.drift:
-            mu = mobility.electrophoretic_mobility(zeta, kappa, self.radii[c], self.viscosity, self.eps_r)
-            q = U.efield_charge_to_lammps(self.gamma[c] * mu * np.asarray(st.field_V_m), self.field_ref_lammps)
+            f = mobility.drift_force(zeta, kappa, self.radii[c], np.asarray(st.field_V_m), self.viscosity, self.eps_r)
+            q = U.efield_charge_to_lammps(f, self.field_ref_lammps)
         return typ, q, ph, zeta, kappa
 
     def __call__(self, cb):

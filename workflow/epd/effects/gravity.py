@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import math
-
+from ..physics.gravity import net_weight_N
 from ..scene import F
 from .base import Effect
 
@@ -23,10 +22,17 @@ class Gravity(Effect):
 
     def to_lammps(self, ctx) -> str:
         sign = -1.0 if self.params["direction"] == "-y" else 1.0
-        drho = ctx.data["particles"]["density_kg_m3"] - ctx.data["suspension"]["fluid_density_kg_m3"]
         lines = []
-        for c in ctx.classes:
-            f = sign * drho * 4.0 / 3.0 * math.pi * c.radius_m**3 * self.params["g_m_s2"]
+        for c in ctx.model.classes:
+            f = sign * self._weight_N(ctx.model, c.radius_m)
             fv = ctx.var(f"gravity_F_s{c.index}", ctx.lmp.force_to_lammps(f), "net weight, 1e-9 N")
             lines.append(f"fix gravity_s{c.index} {c.group} addforce 0.0 {fv} 0.0")
         return self.section("gravity and buoyancy", lines)
+
+    def _weight_N(self, model, radius_m) -> float:  # noqa: N802
+        d = model.data
+        return float(net_weight_N(radius_m, d["particles"]["density_kg_m3"], d["suspension"]["fluid_density_kg_m3"],
+                                  self.params["g_m_s2"]))
+
+    def max_load_N(self, model) -> float:  # noqa: N802
+        return max(abs(self._weight_N(model, c.radius_m)) for c in model.classes)

@@ -25,9 +25,6 @@ class RetardedVanDerWaals(Effect):
                            "nm", 1.0, 1e4),
     }
 
-    def to_lammps(self, ctx) -> str:
-        return self.section("pair tables", ctx.dlvo_pair_coeff_lines(owner=self.name))
-
     def pair_terms(self, s1, s2, medium) -> tuple[Term, ...]:
         a1, a2, H, hmin = s1.radius_m, s2.radius_m, medium.hamaker_J, medium.h_min_m
         lam = self.params["wavelength_nm"] * 1e-9

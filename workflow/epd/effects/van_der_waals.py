@@ -21,9 +21,6 @@ class VanDerWaals(Effect):
     name = "van_der_waals"
     order = 10
 
-    def to_lammps(self, ctx) -> str:
-        return self.section("pair tables", ctx.dlvo_pair_coeff_lines(owner=self.name))
-
     def pair_terms(self, s1, s2, medium) -> tuple[Term, ...]:
         a1, a2, H, hmin = s1.radius_m, s2.radius_m, medium.hamaker_J, medium.h_min_m
         return (Term(self.name, lambda h: dlvo.vdw_energy(h, a1, a2, H, hmin),
