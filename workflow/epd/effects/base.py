@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..errors import InputError
-from ..scene import Field
+from ..fields import Field
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ import numpy as np
 from ..constants import K_B
 from ..errors import InputError
 from ..physics import contact
-from ..scene import F
+from ..fields import F
 from .base import Effect
 
 

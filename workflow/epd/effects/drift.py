@@ -5,7 +5,7 @@ from __future__ import annotations
 from .. import lammps_units as U
 from ..errors import InputError
 from ..physics import mobility
-from ..scene import F
+from ..fields import F
 from .base import Effect
 
 

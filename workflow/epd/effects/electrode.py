@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..errors import InputError
 from ..pair_potential import WallState
-from ..scene import F
+from ..fields import F
 from .base import Effect
 
 

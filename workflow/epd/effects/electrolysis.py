@@ -7,7 +7,7 @@ import numpy as np
 from .. import lammps_units as U
 from ..contract import STATE_COLUMNS
 from ..physics import electrochem, mobility
-from ..scene import F
+from ..fields import F
 from .base import Effect
 
 

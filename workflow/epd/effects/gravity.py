@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..physics.gravity import net_weight_N
-from ..scene import F
+from ..fields import F
 from .base import Effect
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..pair_potential import Term
 from ..physics import retardation as R
-from ..scene import F
+from ..fields import F
 from .base import Effect
 
 
