@@ -36,11 +36,12 @@ def _max_restoring_stiffness(model) -> tuple[float, float, float]:
         for tj in range(ti, model.n_types + 1):
             ci, cj = (ti - 1) % S + 1, (tj - 1) % S + 1
             r_in, r_cut, _, _ = table_range_um(model, ci, cj)
-            a_sum = (model.classes[ci - 1].radius_m + model.classes[cj - 1].radius_m) * 1e6
-            h = hmin * 1e6 + np.geomspace(1e-6, r_cut - a_sum - hmin * 1e6, 6000) - 1e-6
+            a_sum = U.length_to_lammps(model.classes[ci - 1].radius_m + model.classes[cj - 1].radius_m)
+            hmin_l = U.length_to_lammps(hmin)
+            h = hmin_l + np.geomspace(1e-6, r_cut - a_sum - hmin_l, 6000) - 1e-6  # LAMMPS lengths
             r = a_sum + h
             f = U.force_from_lammps(_pair_functions(model, ti, tj)[0](r))
-            dfdh = np.gradient(f, h * 1e-6)
+            dfdh = np.gradient(f, U.length_from_lammps(h))
             kmax = max(kmax, float(np.max(-dfdh)))
             fatt = max(fatt, float(np.max(-f)))
             frep = max(frep, float(np.max(f)))
@@ -129,7 +130,7 @@ def _wall_stiffness(model, push) -> tuple[float, float, bool]:
         c = (t - 1) % len(model.classes) + 1
         a = model.classes[c - 1].radius_m
         y_cut = wall_range_um(model, c)[1]
-        h = hmin + np.geomspace(1e-12, y_cut * 1e-6 - a - hmin, 6000) - 1e-12
+        h = hmin + np.geomspace(1e-12, U.length_from_lammps(y_cut) - a - hmin, 6000) - 1e-12
         _, _, force_N, energy_J = _wall_functions(model, t)
         f = force_N(h)
         kmax = max(kmax, float(np.max(-np.gradient(f, h))))

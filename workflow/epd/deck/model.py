@@ -178,7 +178,7 @@ def build_model(scene: Scene) -> Model:
     bulk_kappa = float(bulk.kappa_per_m)
     ph0 = s["ph0"]
     duration = data["process"]["duration_s"]
-    height_m = data["domain"]["size_um"][1] * 1e-6
+    height_m = U.length_from_lammps(data["domain"]["size_um"][1])  # the domain is given in um
     ranges = [r for e in effects if (r := e.ph_range(cond, duration, height_m)) is not None]
     if ranges:
         lo, hi = min([ph0] + [r[0] for r in ranges]), max([ph0] + [r[1] for r in ranges])

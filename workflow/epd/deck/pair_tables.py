@@ -27,10 +27,10 @@ def _pair_functions(model, ti, tj):
     pot = pair_potential(model.pair_effects, model.particle_state(ti), model.particle_state(tj), model.medium, None)
 
     def force(r_um):
-        return U.force_to_lammps(pot.ideal_force(np.asarray(r_um, dtype=float) * 1e-6 - a_sum))
+        return U.force_to_lammps(pot.ideal_force(U.length_from_lammps(np.asarray(r_um, dtype=float)) - a_sum))
 
     def energy(r_um):
-        return U.energy_to_lammps(pot.ideal_energy(np.asarray(r_um, dtype=float) * 1e-6 - a_sum))
+        return U.energy_to_lammps(pot.ideal_energy(U.length_from_lammps(np.asarray(r_um, dtype=float)) - a_sum))
 
     return force, energy
 
@@ -60,11 +60,11 @@ def table_range_um(model, ci, cj):
     """(r_inner, r_cut, r_split or None, r_kink) in um for size classes ci, cj (1-based)."""
     num = model.data["numerics"]
     a1, a2 = model.classes[ci - 1].radius_m, model.classes[cj - 1].radius_m
-    contact_um = (a1 + a2) * 1e6
+    contact_um = U.length_to_lammps(a1 + a2)
     h_cut = model.pair_cutoff.h_used_m
-    r_cut = round(contact_um + h_cut * 1e6, 6)
+    r_cut = round(contact_um + U.length_to_lammps(h_cut), 6)
     r_inner = round(contact_um * (1.0 - num["table_inner_overlap"]), 6)
-    hmin_um = num["h_min_nm"] * 1e-3
+    hmin_um = U.length_to_lammps(num["h_min_nm"] * 1e-9)
     kink = contact_um + hmin_um
     # near segment: the steep 1/h^2 region of vdW (and a short-ranged EDL) from the deepest overlap to
     # 20 h_min; far segment: everything beyond (smooth on the scale of h and 1/kappa)
@@ -93,13 +93,13 @@ def _build_tables(model: Model) -> None:
         return
     num = model.data["numerics"]
     S = len(model.classes)
-    hmin_um = num["h_min_nm"] * 1e-3
+    hmin_um = U.length_to_lammps(num["h_min_nm"] * 1e-9)
     fmax = 0.0
     for ti in range(1, model.n_types + 1):
         for tj in range(ti, model.n_types + 1):
             ci, cj = (ti - 1) % S + 1, (tj - 1) % S + 1
             r_in, r_cut, _, _ = table_range_um(model, ci, cj)
-            a_sum = (model.classes[ci - 1].radius_m + model.classes[cj - 1].radius_m) * 1e6
+            a_sum = U.length_to_lammps(model.classes[ci - 1].radius_m + model.classes[cj - 1].radius_m)
             r = a_sum + hmin_um + np.geomspace(1e-7, r_cut - a_sum - hmin_um, 2000) - 1e-7
             fmax = max(fmax, float(np.max(np.abs(_pair_functions(model, ti, tj)[0](r)))))
     floor = force_floor_lammps(model, fmax)

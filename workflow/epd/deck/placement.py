@@ -40,9 +40,9 @@ def _gap_beyond_barrier_um(model: Model) -> float:
     land = felt_landscape(model.felt_pair(t, t), model.medium.kT)
     if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
         return 0.0
-    gap_um = 1.25 * land.barrier_h_m * 1e6
-    if gap_um > d["numerics"]["min_gap_nm"] * 1e-3:
-        model.dt_notes.append(f"placement: smallest initial gap {gap_um * 1e3:.3g} nm = 1.25 x the bulk barrier position "
+    gap_um = U.length_to_lammps(1.25 * land.barrier_h_m)
+    if gap_um > U.length_to_lammps(d["numerics"]["min_gap_nm"] * 1e-9):
+        model.dt_notes.append(f"placement: smallest initial gap {U.length_from_lammps(gap_um) * 1e9:.3g} nm = 1.25 x the bulk barrier position "
                               f"(numerics.min_gap_nm {d['numerics']['min_gap_nm']:g} nm would start pairs inside it)")
     return gap_um
 
@@ -51,9 +51,9 @@ def _place(model: Model) -> None:
     d = model.data
     dim = model.dim
     size = d["domain"]["size_um"]
-    radii_um = np.array([c.radius_m * 1e6 for c in model.classes])
+    radii_um = np.array([U.length_to_lammps(c.radius_m) for c in model.classes])
     n = d["particles"]["count"]
-    gap = d["numerics"]["min_gap_nm"] * 1e-3
+    gap = U.length_to_lammps(d["numerics"]["min_gap_nm"] * 1e-9)
     gap = max(gap, _gap_beyond_barrier_um(model))
     rng = np.random.default_rng(d["numerics"]["seed"])
     if d["particles"]["positions_um"] is not None:
@@ -101,7 +101,7 @@ def _place(model: Model) -> None:
             if attempts > attempts_max or tries > PLACEMENT_TRIES:
                 raise InputError("domain.suspension.fraction", d["domain"]["suspension"]["fraction"],
                                  f"a fraction random sequential placement reaches: placed {i} of {n} particles "
-                                 f"(min gap {gap * 1e3:g} nm); lower the fraction or numerics.min_gap_nm")
+                                 f"(min gap {U.length_from_lammps(gap) * 1e9:g} nm); lower the fraction or numerics.min_gap_nm")
             p = np.array([rng.uniform(0, size[0]), rng.uniform(y0 + a, y0 + h - a) if h > 2 * a else y0 + a,
                           rng.uniform(0, size[2]) if dim == 3 else 0.0])
             cx, cy = int(p[0] // cell) % nx, int((p[1] - y0) // cell)
@@ -146,5 +146,5 @@ def _data_file(model) -> str:
         cl = model.classes[c]
         t = model.type_id(model.bulk_bin, cl.index)
         q = sum(qq for e in model.effects if (qq := e.initial_charge(model, cl)) is not None)
-        lines.append(f"{i + 1} {t} {p[0]:.12g} {p[1]:.12g} {p[2]:.12g} {2 * cl.radius_m * 1e6:.12g} {rho:.12g} {q:.12g}")
+        lines.append(f"{i + 1} {t} {p[0]:.12g} {p[1]:.12g} {p[2]:.12g} {U.length_to_lammps(2 * cl.radius_m):.12g} {rho:.12g} {q:.12g}")
     return "\n".join(lines) + "\n"

@@ -172,7 +172,7 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     # settings
     dt = v("dt", U.time_to_lammps(model.dt_s), f"time step (us) = {model.dt_s:.6g} s")
     n_steps = v("n_steps", model.n_steps, "steps of the whole run")
-    skin = v("neighbor_skin", d["numerics"]["neighbor_skin_nm"] * 1e-3, "neighbor skin (um)")
+    skin = v("neighbor_skin", U.length_to_lammps(d["numerics"]["neighbor_skin_nm"] * 1e-9), "neighbor skin (um)")
     settings = []
     if resume is None:
         settings += ["units micro", f"dimension {dim}", "atom_style hybrid sphere charge",

@@ -64,10 +64,10 @@ def _wall_functions(model, t):
     force_N, energy_J = pot.ideal_force, pot.ideal_energy  # noqa: N806
 
     def force(y_um):
-        return U.force_to_lammps(force_N(np.asarray(y_um, dtype=float) * 1e-6 - a))
+        return U.force_to_lammps(force_N(U.length_from_lammps(np.asarray(y_um, dtype=float)) - a))
 
     def energy(y_um):
-        return U.energy_to_lammps(energy_J(np.asarray(y_um, dtype=float) * 1e-6 - a))
+        return U.energy_to_lammps(energy_J(U.length_from_lammps(np.asarray(y_um, dtype=float)) - a))
 
     return force, energy, force_N, energy_J
 
@@ -75,11 +75,11 @@ def _wall_functions(model, t):
 def wall_range_um(model, c) -> tuple[float, float, float | None, float]:
     """(y_inner, y_cut, y_split or None, y_kink) in um for size class c (1-based): centre distance from y = 0."""
     num = model.data["numerics"]
-    a_um = model.classes[c - 1].radius_m * 1e6
-    h_cut = model.wall_cutoff.h_used_m * 1e6  # the cutoff rule on the sphere-plate terms
+    a_um = U.length_to_lammps(model.classes[c - 1].radius_m)
+    h_cut = U.length_to_lammps(model.wall_cutoff.h_used_m)  # the cutoff rule on the sphere-plate terms
     y_cut = round(a_um + h_cut, 6)
     y_in = round(a_um * (1.0 - 2.0 * num["table_inner_overlap"]), 6)
-    hmin_um = num["h_min_nm"] * 1e-3
+    hmin_um = U.length_to_lammps(num["h_min_nm"] * 1e-9)
     y_split = round(a_um + 20.0 * hmin_um, 6)
     if y_split > a_um + 0.5 * h_cut:
         y_split = None
