@@ -36,3 +36,6 @@ RUN_FILES = (DECK_FILE, SCENE_FILE, LOG_FILE, DUMP_FILE, RUN_JSON)  # written by
 def restart_name(step: int, run_id: str) -> str:
     """``restart.<step>.<run id>.bin``: the step comes first (decks read it from the name)."""
     return f"restart.{int(step)}.{run_id}.bin"
+
+#: the overdamped integrator style (scene ``integrator.style``); the other is the inertial "dem"
+OVERDAMPED = "brownian"

@@ -1,0 +1,141 @@
+"""Stability limits of the time step (see the package docstring, "Time step")."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .. import lammps_units as U
+from ..constants import K_B
+from ..errors import InputError
+from ..pair_potential import felt_landscape
+from ..effects.base import Loads
+from ..physics import contact
+from .pair_tables import _pair_functions, table_range_um
+from .wall_tables import _wall_functions, wall_range_um
+
+if TYPE_CHECKING:
+    from .model import Model
+
+
+BARRIER_KT = 15.0
+
+
+# ---------------------------------------------------------------------------------------------
+# time step
+
+
+def _max_restoring_stiffness(model) -> tuple[float, float, float]:
+    """(max restoring DLVO stiffness N/m, max attraction N, max repulsion N) over h >= h_min, all pairs."""
+    kmax, fatt, frep = 0.0, 0.0, 0.0
+    hmin = model.data["numerics"]["h_min_nm"] * 1e-9
+    S = len(model.classes)
+    for ti in range(1, model.n_types + 1):
+        for tj in range(ti, model.n_types + 1):
+            ci, cj = (ti - 1) % S + 1, (tj - 1) % S + 1
+            r_in, r_cut, _, _ = table_range_um(model, ci, cj)
+            a_sum = U.length_to_lammps(model.classes[ci - 1].radius_m + model.classes[cj - 1].radius_m)
+            hmin_l = U.length_to_lammps(hmin)
+            h = hmin_l + np.geomspace(1e-6, r_cut - a_sum - hmin_l, 6000) - 1e-6  # LAMMPS lengths
+            r = a_sum + h
+            f = U.force_from_lammps(_pair_functions(model, ti, tj)[0](r))
+            dfdh = np.gradient(f, U.length_from_lammps(h))
+            kmax = max(kmax, float(np.max(-dfdh)))
+            fatt = max(fatt, float(np.max(-f)))
+            frep = max(frep, float(np.max(f)))
+    return max(kmax, 0.0), max(fatt, 0.0), frep
+
+
+def _round_down_2_digits(x: float) -> float:
+    """x rounded *down* to two significant digits (a step never rounds above its limit)."""
+    e = math.floor(math.log10(x)) - 1
+    return math.floor(x / 10.0**e * (1 + 1e-12)) * 10.0**e
+
+
+def _time_step(model: Model) -> None:
+    """dt from the limits: the generic DLVO ones (pair and wall tables) and those every effect declares."""
+    d = model.data
+    num = d["numerics"]
+    T = d["suspension"]["temperature_K"]
+    gmin = min(c.gamma for c in model.classes)
+    mmin = min(c.mass for c in model.classes)
+    limits: dict[str, float] = {}
+    model.dt_notes = notes = []
+    push = float(sum(e.max_load_N(model) for e in model.effects))
+    k_w, f_att_w, wall_reachable = 0.0, 0.0, False
+    if model.wall_dlvo:
+        k_w, f_att_w, wall_reachable = _wall_stiffness(model, push)
+        if k_w > 0:
+            if model.overdamped:
+                limits["overdamped electrode DLVO stiffness gamma/k"] = float(contact.overdamped_dt_limit(gmin, k_w))
+            else:
+                limits["inertial electrode DLVO sqrt(m/k)"] = float(np.sqrt(mmin / k_w))
+    k_dlvo, f_att, f_rep = (0.0, 0.0, 0.0)
+    reachable = True
+    if model.has_tables:
+        k_dlvo, f_att, f_rep = _max_restoring_stiffness(model)
+        if k_dlvo > 0:
+            if model.overdamped:
+                limits["overdamped DLVO restoring stiffness gamma/k"] = float(contact.overdamped_dt_limit(gmin, k_dlvo))
+            else:
+                limits["inertial DLVO sqrt(m/k)"] = float(np.sqrt(mmin / k_dlvo))
+        if f_rep > push:
+            reachable = False  # the primary minimum is reachable if any state bin has no barrier above BARRIER_KT
+            c_min = min(model.classes, key=lambda c: c.radius_m).index
+            for bb in model.bins:
+                t = model.type_id(bb.index, c_min)
+                land = felt_landscape(model.felt_pair(t, t), K_B * T)
+                if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
+                    reachable = True
+    loads = Loads(push, f_att, reachable, f_att_w, wall_reachable)
+    for e in model.effects:
+        limits.update(e.dt_limits(model, loads))
+    limit = min(limits.values()) if limits else math.inf
+    dt = num["dt_s"]
+    if dt == "auto":
+        if not math.isfinite(limit):
+            dt = 1e-6
+            notes.append("no stiff interaction: auto dt = 1e-6 s")
+        else:
+            dt = _round_down_2_digits(num["dt_safety"] * limit)
+    elif dt > limit:
+        which = min(limits, key=limits.get)
+        suggest = _round_down_2_digits(num["dt_safety"] * limit)
+        if not num["allow_unstable_dt"]:
+            raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "
+                             "(or soften contacts with numerics.contact_softening)")
+        model.warnings.append(f"UNSTABLE TIME STEP (numerics.allow_unstable_dt): dt = {dt:.3g} s is {dt / limit:.3g} x "
+                              f"the limit {limit:.3g} s ({which}); expect the run to stop; stable: dt_s {suggest:g}")
+    model.dt_s, model.dt_limits = float(dt), limits
+    duration = d["process"]["duration_s"]
+    model.n_steps = max(1, int(math.ceil(duration / dt - 1e-9)))
+    out = d["outputs"]
+
+    def every(key):
+        return max(1, min(model.n_steps, int(round(out[key] / dt))))
+
+    model.every = {"dump": every("dump_interval_s"), "restart": every("restart_interval_s"),
+                   "thermo": every("thermo_interval_s")}
+
+
+def _wall_stiffness(model, push) -> tuple[float, float, bool]:
+    """(max restoring stiffness N/m, max attraction N, primary minimum at the wall reachable) over all types."""
+    T = model.data["suspension"]["temperature_K"]
+    hmin = model.data["numerics"]["h_min_nm"] * 1e-9
+    kmax = fatt = 0.0
+    reachable = False
+    for t in range(1, model.n_types + 1):
+        c = (t - 1) % len(model.classes) + 1
+        a = model.classes[c - 1].radius_m
+        y_cut = wall_range_um(model, c)[1]
+        h = hmin + np.geomspace(1e-12, U.length_from_lammps(y_cut) - a - hmin, 6000) - 1e-12
+        _, _, force_N, energy_J = _wall_functions(model, t)
+        f = force_N(h)
+        kmax = max(kmax, float(np.max(-np.gradient(f, h))))
+        fatt = max(fatt, float(np.max(-f)))
+        barrier = float(np.max(energy_J(h))) / (K_B * T)
+        if barrier <= BARRIER_KT or float(np.max(f)) <= push:
+            reachable = True
+    return max(kmax, 0.0), fatt, reachable
