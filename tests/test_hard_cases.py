@@ -21,8 +21,9 @@ from epd.run import restart_files, run_deck
 def _small(duration_s, frames=5, **changes):
     out = {"dump_interval_s": duration_s / frames, "restart_interval_s": duration_s / frames,
            "thermo_interval_s": duration_s / frames}
-    return deck_from("default", particles={"count": 20}, process={**changes.pop("process", {}),
-                                                                   "duration_s": duration_s},
+    changes.setdefault("domain", {"size_um": [20.0, 30.0]})  # the default scene's earlier box and current,
+    return deck_from("default", particles={"count": 20},  # for which the limits below were measured
+                     process={"current_density_mA_cm2": 0.2, **changes.pop("process", {}), "duration_s": duration_s},
                      outputs=out, **changes)
 
 

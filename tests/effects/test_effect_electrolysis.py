@@ -55,7 +55,7 @@ def iep_run(tmp_path_factory):
     deck = deck_from(
         "default", particles={"count": 20}, suspension={"ph0": 4.0, "mg_mM": 0.02, "closure": "equilibrium"},
         process={"duration_s": 10 * DUMP * DT, "current_density_mA_cm2": J},
-        domain={"suspension": {"y_min_um": 0.5, "fraction": 0.15}},
+        domain={"size_um": [20.0, 30.0], "suspension": {"y_min_um": 0.5, "fraction": 0.15}},  # as measured
         numerics={"dt_s": DT, "contact_softening": 1e-4, "table_inner_overlap": 0.07, "state_bins": 4,
                   "callback_interval": EVERY},
         outputs={"dump_interval_s": DUMP * DT, "restart_interval_s": 10 * DUMP * DT,
