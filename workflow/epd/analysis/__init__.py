@@ -1,16 +1,19 @@
 """Analysis of LAMMPS dumps (MDAnalysis ``LAMMPSDUMP`` reader): deposit, packing, order, clusters, state.
 
-Public API (each analysis in the style of MDAnalysis's ``AnalysisBase``: settings in the
-constructor, ``run()`` returns the object, results on ``.results``)::
+Public API: each analysis is an MDAnalysis ``AnalysisBase`` (see :mod:`.base`): it takes a
+``Universe`` or ``AtomGroup`` read from a LAMMPS dump (a selection analyses only its atoms), a
+:class:`DumpTrajectory`, a dump path or a list of :class:`Frame`; ``run(start, stop, step, frames,
+verbose)`` returns the analysis; per-frame results are numpy arrays on ``.results``::
 
-    from epd.analysis import DumpTrajectory, DepositAnalysis, PackingDensity, Region
+    import MDAnalysis as mda
+    from epd.analysis import DepositAnalysis, PackingDensity, Region
 
-    traj = DumpTrajectory("run/dump.lammpstrj")            # run.json beside it gives units, dt, interaction
-    a = DepositAnalysis(traj).run()                         # everything, one pass
+    u = mda.Universe("run/dump.lammpstrj", format="LAMMPSDUMP")   # run.json beside it: units, dt, interaction
+    a = DepositAnalysis(u).run(verbose=True)                         # everything, one pass
     a.final["packing_density"], a.final["psi6"], a.final["state"], a.t_c_s
 
     # one quantity, of a region the user names (absolute coordinates in m)
-    phi = PackingDensity(traj, selection=Region(y_min_m=2e-6, y_max_m=8e-6)).run().results.packing_density
+    phi = PackingDensity(u, selection=Region(y_min_m=2e-6, y_max_m=8e-6)).run().results.packing_density
 
 Modules: :mod:`.dump` (reading, units, corrupt frames), :mod:`.laguerre` (power tessellation),
 :mod:`.neighbors`, :mod:`.deposit` (deposit, front, band, regions), :mod:`.packing`,

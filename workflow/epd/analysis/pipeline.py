@@ -125,7 +125,8 @@ class DepositAnalysis(AnalysisGroup):
         self.rows: list[dict] = []
         self.notes = list(getattr(self.trajectory, "notes", []))
         self.options = {
-            "selection": selection if selection is None or isinstance(selection, str) else {k: v for k, v in vars(selection).items()},
+            "selection": (selection if selection is None or isinstance(selection, str)
+                          else {k: v for k, v in vars(selection).items()}),
             "method": method, "neighbors": neighbors,
             "contact_gap_factor": self.settings.gap_factor,
             "wall_exclusion_m": self.settings.wall_exclusion_m, "front_exclusion_m": self.settings.front_exclusion_m,
