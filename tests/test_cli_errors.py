@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 EPD = [sys.executable, "-m", "epd.cli"]
 SCENES = Path(__file__).resolve().parents[1] / "workflow" / "epd" / "scenes"
@@ -33,6 +34,10 @@ def _snapshot(root: Path) -> dict:
 
 def _scene_text(name: str) -> str:
     return (SCENES / f"{name}.yaml").read_text()
+
+
+def _scene_data(name: str) -> dict:
+    return yaml.safe_load(_scene_text(name))
 
 
 @pytest.fixture(scope="module")
@@ -60,10 +65,14 @@ def work(tmp_path_factory):
     (w / "laughs.yaml").write_text(laughs + "name: bomb\ndescription: *l9\n")
     (w / "long_value.yaml").write_text(two.replace("name: two_particles", "name: " + "x" * 200_000, 1))
     (w / "huge.yaml").write_text(two + "\n# " + "y" * 30_000_000 + "\n")
-    (w / "radius5um.yaml").write_text(_scene_text("default").replace(
-        "particles: {count: 80}", "particles: {count: 80, size_classes: [{radius_nm: 5000, fraction: 1.0}]}"))
-    (w / "tolerance.yaml").write_text(_scene_text("default").replace(
-        "numerics: {", "numerics: {table_tolerance: 0.001, table_max_points: 1000, "))
+    # variants of the default scene built from its data, so they keep saying the one thing they test
+    radius5um = _scene_data("default")
+    radius5um["particles"]["size_classes"] = [{"radius_nm": 5000, "fraction": 1.0}]
+    radius5um["domain"]["size_um"] = [40.0, 60.0]  # wide enough for 5 um particles: y_min_um is what is wrong
+    (w / "radius5um.yaml").write_text(yaml.safe_dump(radius5um))
+    tolerance = _scene_data("default")
+    tolerance["numerics"].update(table_tolerance=0.001, table_max_points=1000)
+    (w / "tolerance.yaml").write_text(yaml.safe_dump(tolerance))
     (w / "empty.lammpstrj").write_text("")
     (w / "notadump.lammpstrj").write_text("hello\nworld\n")
     shutil.copy(w / "binary.yaml", w / "binary.lammpstrj")
@@ -145,7 +154,8 @@ def _check(work, argv, env=None):
     t0 = time.monotonic()
     proc = _epd(*[a.format(w=work) for a in argv], env=env)
     elapsed = time.monotonic() - t0
-    lines = proc.stderr.strip().splitlines()
+    # one error line; `epd analyze` may precede it with its one-line notes on what it could not know
+    lines = [ln for ln in proc.stderr.strip().splitlines() if not ln.startswith("epd analyze: note: ")]
     assert "Traceback" not in proc.stderr, proc.stderr[-3000:]
     assert len(lines) == 1, proc.stderr[-3000:]
     assert len(lines[0]) < 700, f"{len(lines[0])} characters"
@@ -167,7 +177,9 @@ def test_catalogue(work, argv, code, words):
 @pytest.mark.parametrize("argv", [c[1] for c in ANALYZE_CASES], ids=[c[0] for c in ANALYZE_CASES])
 def test_analyze_bad_dumps_are_one_line(work, argv):
     proc, line, _ = _check(work, argv)
-    assert proc.returncode in (1, 2), line
+    # a bad frame after good ones is a failed analysis (exit 1; the frames before it are written), else bad input
+    partial = "nan.lammpstrj" in " ".join(argv)
+    assert proc.returncode == (1 if partial else 2), line
     assert line.startswith("epd analyze: error:"), line
 
 
@@ -184,7 +196,7 @@ def test_output_on_a_read_only_filesystem(work, read_only, cmd):
             "figure": ["figure", "zeta", "-o", f"{read_only}/zeta.png"]}[cmd]
     proc, line, _ = _check(work, argv)
     assert proc.returncode == 2, line
-    assert "Read-only file system" in line or "not writable" in line, line
+    assert "Read-only file system" in line or "not writable" in line or "read-only" in line, line
 
 
 def test_launcher_that_epd_cannot_join_is_refused(work):
