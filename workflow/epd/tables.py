@@ -19,6 +19,12 @@ the first is wasteful for the second. A table can therefore be split at ``r_spli
 so near + far = F everywhere, both are continuous, and energies follow the same split
 (the far energy continues linearly below r_split). Energies are shifted so that E(r_cut) = 0.
 
+Spacing. Pair tables are evenly spaced in r^2 (``spacing="rsq"``: LAMMPS interpolates E and F/r
+linearly in r^2). ``fix wall/table`` files are evenly spaced in the distance itself (``spacing="r"``: the
+fix splines the file onto N points evenly spaced between its first and last distance, which returns
+the file values when the file has that N and spacing, and interpolates E and F linearly in r). The
+same search for N, near/far split and error measure serve both.
+
 Units: the functions passed in and the numbers written are in whatever units the caller
 uses (the deck converts to LAMMPS ``micro`` units before calling).
 """
@@ -35,42 +41,59 @@ from .errors import InputError
 ForceFn = Callable[[np.ndarray], np.ndarray]
 
 
+SPACINGS = ("rsq", "r")
+
+
+def _x(r, spacing: str):
+    """The variable the knots are evenly spaced in: r^2 (pair tables) or r (wall tables)."""
+    r = np.asarray(r, dtype=float) if np.ndim(r) else float(r)
+    return r * r if spacing == "rsq" else r
+
+
+def _r(x, spacing: str):
+    return np.sqrt(x) if spacing == "rsq" else x
+
+
 @dataclass(frozen=True)
 class TableSegment:
-    """One ``pair_style table linear N`` section: N knots evenly spaced in r^2 on [r_inner, r_cut]."""
+    """One table section: N knots evenly spaced in r^2 (``rsq``) or r (``r``) on [r_inner, r_cut]."""
 
     r_inner: float
     r_cut: float
     n: int
     energy: np.ndarray  # at the knots
     force: np.ndarray  # at the knots (not divided by r)
+    spacing: str = "rsq"
 
     @property
     def r(self) -> np.ndarray:
-        return knots(self.r_inner, self.r_cut, self.n)
+        return knots(self.r_inner, self.r_cut, self.n, self.spacing)
 
     def interpolate(self, r) -> tuple[np.ndarray, np.ndarray]:
-        """Energy and force as LAMMPS computes them (linear in r^2 of E and F/r); 0 beyond r_cut."""
+        """Energy and force as LAMMPS computes them (rsq: E and F/r linear in r^2; r: E and F linear in r);
+        0 beyond r_cut."""
         r = np.asarray(r, dtype=float)
         rk = self.r
-        rsq_k = rk**2
-        inner_sq = self.r_inner**2
-        delta = (self.r_cut**2 - inner_sq) / (self.n - 1)
-        rsq = r**2
-        inside = (rsq < self.r_cut**2) & (r >= self.r_inner)
-        x = np.where(inside, (rsq - inner_sq) / delta, 0.0)
-        i = np.clip(x.astype(int), 0, self.n - 2)
-        frac = (rsq - rsq_k[i]) / delta
-        f_over_r = self.force / rk
+        xk = _x(rk, self.spacing)
+        x_in = _x(self.r_inner, self.spacing)
+        delta = (_x(self.r_cut, self.spacing) - x_in) / (self.n - 1)
+        x = _x(r, self.spacing)
+        inside = (r < self.r_cut) & (r >= self.r_inner)
+        u = np.where(inside, (x - x_in) / delta, 0.0)
+        i = np.clip(u.astype(int), 0, self.n - 2)
+        frac = (x - xk[i]) / delta
+        g = self.force / rk if self.spacing == "rsq" else self.force
         e = self.energy[i] + frac * (self.energy[i + 1] - self.energy[i])
-        fr = f_over_r[i] + frac * (f_over_r[i + 1] - f_over_r[i])
-        return np.where(inside, e, 0.0), np.where(inside, fr * r, 0.0)
+        gi = g[i] + frac * (g[i + 1] - g[i])
+        f = gi * r if self.spacing == "rsq" else gi
+        return np.where(inside, e, 0.0), np.where(inside, f, 0.0)
 
 
-def knots(r_inner: float, r_cut: float, n: int) -> np.ndarray:
-    """Knot distances LAMMPS computes for ``N n RSQ r_inner r_cut``."""
+def knots(r_inner: float, r_cut: float, n: int, spacing: str = "rsq") -> np.ndarray:
+    """Knot distances LAMMPS computes for ``N n RSQ r_inner r_cut`` (or, ``spacing="r"``, for a wall table)."""
     i = np.arange(n)
-    return np.sqrt(r_inner**2 + i * (r_cut**2 - r_inner**2) / (n - 1))
+    x0, x1 = _x(r_inner, spacing), _x(r_cut, spacing)
+    return _r(x0 + i * (x1 - x0) / (n - 1), spacing)
 
 
 @dataclass(frozen=True)
@@ -106,6 +129,7 @@ class PairSpec:
     r_split: float | None = None
     force_floor: float | None = None  # |F| below this counts as absolute error vs the floor
     r_kink: float | None = None  # where F has a kink (e.g. contact + h_min): made a knot of the near segment
+    spacing: str = "rsq"  # "rsq": pair_style table; "r": fix wall/table
 
 
 def _check_keyword(keyword: str) -> None:
@@ -144,30 +168,33 @@ def _split_functions(spec: PairSpec):
             (spec.r_inner, spec.r_cut, rs, far_force, far_energy)]
 
 
-def aligned_inner(r_inner: float, r_cut: float, n: int, r_align: float | None) -> float:
-    """Inner distance <= r_inner such that r_align is a knot of ``N n RSQ inner r_cut``.
+def aligned_inner(r_inner: float, r_cut: float, n: int, r_align: float | None, spacing: str = "rsq") -> float:
+    """Inner distance <= r_inner such that r_align is a knot of ``N n RSQ inner r_cut`` (or of a wall table).
 
     Linear interpolation is then exact across a kink of F at r_align (both sides smooth).
     """
     if r_align is None or not (r_inner < r_align < r_cut):
         return r_inner
-    rho = (r_align**2 - r_inner**2) / (r_cut**2 - r_align**2)
+    xi, xa, xc = _x(r_inner, spacing), _x(r_align, spacing), _x(r_cut, spacing)
+    rho = (xa - xi) / (xc - xa)
     m = min(n - 2, int(np.ceil(rho * (n - 1) / (1.0 + rho) - 1e-12)))
-    delta = (r_cut**2 - r_align**2) / (n - 1 - m)
-    return float(np.sqrt(max(r_align**2 - m * delta, 0.0)))
+    delta = (xc - xa) / (n - 1 - m)
+    return float(_r(max(xa - m * delta, 0.0), spacing))
 
 
-def _segment(r_inner, r_cut, r_align, n, force_fn, energy_fn) -> TableSegment:
-    r_inner = aligned_inner(r_inner, r_cut, n, r_align)
-    rk = knots(r_inner, r_cut, n)
-    return TableSegment(float(r_inner), float(r_cut), int(n), np.asarray(energy_fn(rk), float), np.asarray(force_fn(rk), float))
+def _segment(r_inner, r_cut, r_align, n, force_fn, energy_fn, spacing: str = "rsq") -> TableSegment:
+    r_inner = aligned_inner(r_inner, r_cut, n, r_align, spacing)
+    rk = knots(r_inner, r_cut, n, spacing)
+    return TableSegment(float(r_inner), float(r_cut), int(n), np.asarray(energy_fn(rk), float),
+                        np.asarray(force_fn(rk), float), spacing)
 
 
-def _probe_points(r_inner, r_cut, n) -> np.ndarray:
-    """Points between knots (quarter, half, three-quarter of each r^2 interval) and the knots."""
-    rsq = r_inner**2 + np.arange(n - 1)[:, None] * ((r_cut**2 - r_inner**2) / (n - 1)) + \
-        np.array([0.0, 0.25, 0.5, 0.75])[None, :] * ((r_cut**2 - r_inner**2) / (n - 1))
-    return np.sqrt(rsq.ravel())
+def _probe_points(r_inner, r_cut, n, spacing: str = "rsq") -> np.ndarray:
+    """Points between knots (quarter, half, three-quarter of each interval of the spacing) and the knots."""
+    x0, x1 = _x(r_inner, spacing), _x(r_cut, spacing)
+    d = (x1 - x0) / (n - 1)
+    x = x0 + np.arange(n - 1)[:, None] * d + np.array([0.0, 0.25, 0.5, 0.75])[None, :] * d
+    return _r(x.ravel(), spacing)
 
 
 def _floor(spec: PairSpec) -> float:
@@ -179,7 +206,7 @@ def _floor(spec: PairSpec) -> float:
 
 def measure_error(spec: PairSpec, segments: Sequence[TableSegment], floor: float) -> float:
     """Worst |F_table - F| / max(|F|, floor) over points between every segment's knots."""
-    probes = np.unique(np.concatenate([_probe_points(s.r_inner, s.r_cut, s.n) for s in segments]))
+    probes = np.unique(np.concatenate([_probe_points(s.r_inner, s.r_cut, s.n, s.spacing) for s in segments]))
     # the segments' inner ends may lie below spec.r_inner (knot alignment); measure on spec's range
     probes = probes[(probes >= spec.r_inner) & (probes < spec.r_cut)]
     f_exact = spec.force(probes)
@@ -203,6 +230,9 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
     if not specs:
         return [], []
     levels = {1 if s.r_split is None else 2 for s in specs}
+    if len({s.spacing for s in specs}) != 1 or specs[0].spacing not in SPACINGS:
+        raise InputError("spacing", sorted({s.spacing for s in specs}), f"one of {SPACINGS} for every table")
+    spacing = specs[0].spacing
     if len(levels) != 1:
         raise InputError("r_split", "mixed", "either every pair of one pair style is split or none")
     n_levels = levels.pop()
@@ -220,8 +250,8 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
             worst = 0.0
             for s, p, fl in zip(specs, parts, floors, strict=True):
                 r0, r1, ra, ff, ee = p[lev]
-                seg = _segment(r0, r1, ra, n, ff, ee)
-                probes = _probe_points(seg.r_inner, r1, n)
+                seg = _segment(r0, r1, ra, n, ff, ee, spacing)
+                probes = _probe_points(seg.r_inner, r1, n, spacing)
                 probes = probes[(probes >= r0) & (probes < r1)]
                 err = np.abs(seg.interpolate(probes)[1] - ff(probes)) / np.maximum(np.abs(s.force(probes)), fl)
                 worst = max(worst, float(np.max(err)))
@@ -245,7 +275,8 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
         n_level.append(n)
     tables = []
     for s, p, fl in zip(specs, parts, floors, strict=True):
-        segs = tuple(_segment(r0, r1, ra, n, ff, ee) for (r0, r1, ra, ff, ee), n in zip(p, n_level, strict=True))
+        segs = tuple(_segment(r0, r1, ra, n, ff, ee, spacing)
+                     for (r0, r1, ra, ff, ee), n in zip(p, n_level, strict=True))
         tables.append(PairTable(s.keyword, segs, measure_error(s, segs, fl), fl, s.r_split))
     return tables, n_level
 

@@ -78,7 +78,7 @@ class Model:
     dt_notes: list = field(default_factory=list)
     contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
     wall_overlap_frac: float = 0.0  # Hertz overlap under the largest wall load / radius
-    wall_tables: list = field(default_factory=list)  # per type: {"type", "class", "segments": [(kw, r, e, f)], ...}
+    wall_tables: list = field(default_factory=list)  # per type: {"type", "class", "table": PairTable, "y_cut"}
     wall_n: list = field(default_factory=list)
     wall_report: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -12,6 +11,7 @@ from .. import lammps_units as U
 from ..contract import WALL_TABLE_FILE, WALL_TABLE_FILE_FAR
 from ..errors import InputError
 from ..pair_potential import felt_landscape, wall_potential
+from ..tables import PairSpec, tabulate_pairs
 from .pair_tables import force_floor_lammps
 
 if TYPE_CHECKING:
@@ -88,101 +88,33 @@ def wall_range_um(model, c) -> tuple[float, float, float | None, float]:
 
 
 
-def _aligned_knots(lo0: float, hi: float, n: int, kink: float | None) -> np.ndarray:
-    """n knots evenly spaced, ending at hi, starting at or below lo0, with ``kink`` on a knot."""
-    if kink is None or not lo0 < kink < hi:
-        return np.linspace(lo0, hi, n)
-    k = min(max(int(math.ceil((n - 1) * (kink - lo0) / (hi - lo0))), 1), n - 2)
-    dr = (hi - kink) / (n - 1 - k)
-    r = kink + dr * (np.arange(n) - k)
-    r[-1] = hi
-    return r
-
-
-def _wall_segments(model, t):
-    """[(suffix, lo, hi, kink, force_fn, energy_fn)] of type t: near + far (split) or one segment."""
-    c = (t - 1) % len(model.classes) + 1
-    lo, hi, rs, kink = wall_range_um(model, c)
-    F, E, _, _ = _wall_functions(model, t)
-    if rs is None:
-        return [("", lo, hi, kink, F, E)]
-    f_s, e_s = float(F(np.array([rs]))[0]), float(E(np.array([rs]))[0])
-
-    def far_f(r):
-        return F(np.maximum(r, rs))
-
-    def far_e(r):
-        r = np.asarray(r, dtype=float)
-        return np.where(r >= rs, E(np.maximum(r, rs)), e_s + f_s * (rs - r))
-
-    def near_f(r):
-        return np.where(np.asarray(r) < rs, F(np.minimum(r, rs)) - f_s, 0.0)
-
-    def near_e(r):
-        return np.where(np.asarray(r) < rs, E(np.minimum(r, rs)) - far_e(r), 0.0)
-
-    return [("NEAR", lo, rs, kink, near_f, near_e), ("FAR", lo, hi, rs, far_f, far_e)]
-
-
-def _wall_error(lo, hi, n, kink, fn, f_total, floor) -> float:
-    r = _aligned_knots(lo, hi, n, kink)
-    fk = fn(r)
-    frac = np.array([0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875])
-    p = (r[:-1, None] + (r[1:] - r[:-1])[:, None] * frac[None, :]).ravel()
-    approx = np.interp(p, r, fk)
-    return float(np.max(np.abs(approx - fn(p)) / np.maximum(np.abs(f_total(p)), floor)))
-
-
 def _build_wall_tables(model: Model) -> None:
+    """One table per atom type on the generic tabulation of epd.tables (spacing "r": fix wall/table)."""
     num = model.data["numerics"]
     tol, n_max = num["table_tolerance"], num["table_max_points"]
-    segs = {t: _wall_segments(model, t) for t in range(1, model.n_types + 1)}
-    totals = {t: _wall_functions(model, t)[0] for t in segs}
-    fmax = 0.0
-    for t in segs:
-        c = (t - 1) % len(model.classes) + 1
-        lo, hi, _, kink = wall_range_um(model, c)
-        fmax = max(fmax, float(np.max(np.abs(totals[t](np.linspace(kink, hi, 2000))))))
+    S = len(model.classes)
+    ranges = {t: wall_range_um(model, (t - 1) % S + 1) for t in range(1, model.n_types + 1)}
+    funcs = {t: _wall_functions(model, t) for t in ranges}
+    fmax = max(float(np.max(np.abs(funcs[t][0](np.linspace(r[3], r[1], 2000))))) for t, r in ranges.items())
     floor = force_floor_lammps(model, fmax)
-    levels = len(next(iter(segs.values())))
-    n_level = []
-    for lev in range(levels):
-        def worst(n, lev=lev):
-            return max(_wall_error(s[lev][1], s[lev][2], n, s[lev][3], s[lev][4], totals[t], floor)
-                       for t, s in segs.items())
-        n_lo, n = None, 101
-        while worst(n) > tol / levels:
-            if n >= n_max:
-                raise InputError("numerics.table_tolerance", tol, f"needs more than {n_max} electrode table points "
-                                 "(raise numerics.table_max_points or loosen the tolerance)")
-            n_lo, n = n, min(n_max, int(n * 1.5) | 1)
-        while n_lo is not None and n - n_lo > max(2, n // 33):
-            mid = (n_lo + n) // 2
-            if worst(mid) <= tol / levels:
-                n = mid
-            else:
-                n_lo = mid
-        n_level.append(n)
-    tables, err = [], 0.0
-    for t, s in segs.items():
-        out = []
-        for (suffix, lo, hi, kink, fn, en), n in zip(s, n_level, strict=True):
-            r = _aligned_knots(lo, hi, n, kink)
-            out.append((f"WALL_{t}" + (f"_{suffix}" if suffix else ""), r, en(r), fn(r), hi))
-        # the summed segments against the total force
-        c = (t - 1) % len(model.classes) + 1
-        lo, hi, _, _ = wall_range_um(model, c)
-        p = np.linspace(max(seg[1][0] for seg in out), hi, 20001)[:-1]
-        approx = sum(np.interp(p, seg[1], seg[3], right=0.0) * (p < seg[4]) for seg in out)
-        err = max(err, float(np.max(np.abs(approx - totals[t](p)) / np.maximum(np.abs(totals[t](p)), floor))))
-        tables.append({"type": t, "class": c, "segments": out})
-    model.wall_tables, model.wall_n = tables, n_level
+    split = all(r[2] is not None for r in ranges.values())
+    specs = [PairSpec(f"WALL_{t}", funcs[t][0], funcs[t][1], r[0], r[1], r_split=r[2] if split else None,
+                      force_floor=floor, r_kink=r[3], spacing="r") for t, r in ranges.items()]
+    try:
+        tables, n_level = tabulate_pairs(specs, rel_tol=tol, n_max=n_max)
+    except InputError as exc:
+        raise InputError(exc.field, exc.value, f"{exc.allowed} (electrode tables; or raise numerics.table_max_points)") \
+            from None
+    model.wall_tables = [{"type": t, "class": (t - 1) % S + 1, "table": tab, "y_cut": ranges[t][1]}
+                         for t, tab in zip(ranges, tables, strict=True)]
+    model.wall_n = list(n_level)
     zw, H = _wall_params(model)
-    model.wall_report = {"n_tables": len(tables), "points": list(n_level), "split": levels == 2,
-                         "max_rel_force_error": err, "force_floor_N": float(U.force_from_lammps(floor)),
-                         "tolerance": tol, "zeta_wall_V": zw, "hamaker_J": H}
+    model.wall_report = {"n_tables": len(tables), "points": list(n_level), "split": split,
+                         "max_rel_force_error": max(t.max_rel_force_error for t in tables),
+                         "force_floor_N": float(U.force_from_lammps(floor)), "tolerance": tol, "zeta_wall_V": zw,
+                         "hamaker_J": H}
     model.wall_report["bytes"] = sum(len(v.encode()) for v in _wall_table_files(model).values())
-    c, kT, S = model.wall_cutoff, model.medium.kT, len(model.classes)
+    c, kT = model.wall_cutoff, model.medium.kT
     lands = []
     for t in range(1, model.n_types + 1):
         land = felt_landscape(model.felt_wall(t), kT)
@@ -204,9 +136,11 @@ def _wall_table_files(model) -> dict[str, str]:
                "micro: centre distance from the cathode y um, E 1e-15 J, F 1e-9 N (+ = away from the cathode)",
                f"# worst relative force error {model.wall_report.get('max_rel_force_error', 0.0):.3e}", ""]
         for tab in model.wall_tables:
-            kw, r, e, f, _ = tab["segments"][lev]
-            out += [kw, f"N {len(r)}", ""]
-            out += [f"{i + 1} {ri:.16g} {ei:.16g} {fi:.16g}" for i, (ri, ei, fi) in enumerate(zip(r, e, f, strict=True))]
+            seg = tab["table"].segments[lev]
+            kw = f"WALL_{tab['type']}" + (["_NEAR", "_FAR"][lev] if len(model.wall_n) == 2 else "")
+            out += [kw, f"N {seg.n}", ""]
+            out += [f"{i + 1} {ri:.16g} {ei:.16g} {fi:.16g}"
+                    for i, (ri, ei, fi) in enumerate(zip(seg.r, seg.energy, seg.force, strict=True))]
             out.append("")
         files[name] = "\n".join(out) + "\n"
     return files
