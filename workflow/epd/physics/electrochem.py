@@ -1,5 +1,8 @@
 """Cathode electrolysis, Nernst layer, pH closures, conductivity and local field (paper Eqs. 9-13).
 
+(Over 400 lines on purpose: Eqs. 9-13 form one chain, base excess -> profile -> ion inventory -> pH, kappa,
+conductivity, field, on one CathodeConditions object; splitting it would spread one model over modules.)
+
 Cathode reaction (Eq. 9): 2 H2O + 2 e- -> H2 + 2 OH-, galvanostatic at current density j (A/m^2):
 one OH- per electron, i.e. an OH- flux j/F (mol m^-2 s^-1) into the suspension at x = 0.
 
