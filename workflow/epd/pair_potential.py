@@ -213,15 +213,18 @@ class FeltLandscape:
         def kt(x):
             return "none" if x is None else f"{x:.3g} kT"
 
-        b = "no barrier" if self.barrier_kT is None else f"barrier {self.barrier_kT:.4g} kT at {self.barrier_h_m * 1e9:.3g} nm"
+        def nm(x):
+            return float("nan") if x is None else x * 1e9
+
+        b = "no barrier" if self.barrier_kT is None else f"barrier {self.barrier_kT:.4g} kT at {nm(self.barrier_h_m):.3g} nm"
         s = ("no secondary well" if self.secondary_minimum_kT is None else
-             f"secondary well {self.secondary_minimum_kT:.3g} kT at {self.secondary_minimum_h_m * 1e9:.3g} nm")
+             f"secondary well {self.secondary_minimum_kT:.3g} kT at {nm(self.secondary_minimum_h_m):.3g} nm")
         if self.deepest_well_kT is None:
             d = "no well"
         elif self.deepest_at_contact:
             d = f"deepest well {self.deepest_well_kT:.4g} kT at contact"
         else:
-            d = (f"deepest well {self.deepest_well_kT:.4g} kT at {self.deepest_well_h_m * 1e9:.3g} nm, NOT at contact "
+            d = (f"deepest well {self.deepest_well_kT:.4g} kT at {nm(self.deepest_well_h_m):.3g} nm, NOT at contact "
                  f"(contact {self.energy_at_contact_kT:.4g} kT)")
         return f"{b}; {s}; contact {kt(self.energy_at_contact_kT)}; {d}; {self.regime}"
 

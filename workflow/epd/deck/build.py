@@ -10,7 +10,7 @@ from pathlib import Path
 
 from ..contract import CALLBACK_FIX, DATA_FILE, DECK_FILE
 from ..scene import Scene
-from .model import build_model
+from .model import Model, build_model
 from .pair_tables import _table_files
 from .placement import _data_file
 from .render import _banner, _render
@@ -46,7 +46,7 @@ class Deck:
     table_report: Mapping[str, object] = field(default_factory=dict)
     warnings: tuple = ()  # one-line warnings (also in the deck header and run.json)
     wall_report: Mapping[str, object] = field(default_factory=dict)  # electrode sphere-plate tables
-    _model: object = field(default=None, repr=False, compare=False)
+    _model: Model | None = field(default=None, repr=False, compare=False)
 
     def text(self) -> str:
         """in.lammps: setup + the run section."""
@@ -57,6 +57,8 @@ class Deck:
     def resume_setup(self, restart_file: str) -> str:
         """Commands that continue from ``restart_file`` (read_restart + everything a restart does not store)."""
         m = re.search(r"(\d+)", Path(restart_file).name)
+        if self._model is None:
+            raise ValueError("a Deck built without its model cannot resume")
         return _render(self._model, resume=restart_file, resume_step=int(m.group(1)) if m else 1)[0]
 
     def write(self, folder) -> Path:

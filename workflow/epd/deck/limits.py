@@ -101,7 +101,7 @@ def _time_step(model: Model) -> None:
         else:
             dt = _round_down_2_digits(num["dt_safety"] * limit)
     elif dt > limit:
-        which = min(limits, key=limits.get)
+        which = min(limits, key=lambda k: limits[k])
         suggest = _round_down_2_digits(num["dt_safety"] * limit)
         if not num["allow_unstable_dt"]:
             raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "

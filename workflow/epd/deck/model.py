@@ -67,6 +67,7 @@ class Model:
     zeta_curve: ZetaCurve
     field_ref_V_m: float  # noqa: N815
     young_used_Pa: float  # noqa: N815
+    medium: Medium  # what every pair shares (Hamaker, eps_r, T, h_min)
     tables: list = field(default_factory=list)
     table_n: list = field(default_factory=list)
     table_pairs: list = field(default_factory=list)  # (i, j, keyword, r_cut_um, r_split_um)
@@ -88,7 +89,6 @@ class Model:
     pair_effects: list = field(default_factory=list)  # those with pair (and wall) terms
     wall: WallState | None = None  # the cathode as a sphere-plate partner, when an effect asks for wall tables
     field_max_V_m: float = 0.0  # noqa: N815 - the largest field any particle meets during the run
-    medium: Medium | None = None
     pair_cutoff: Cutoff | None = None
     wall_cutoff: Cutoff | None = None
 
@@ -108,6 +108,19 @@ class Model:
         """State (radius, zeta, kappa) of atom type t."""
         b, c = divmod(t - 1, len(self.classes))
         return ParticleState(self.classes[c].radius_m, self.bins[b].zeta_V, self.bins[b].kappa_per_m)
+
+    @property
+    def pair_cut(self) -> Cutoff:
+        """The pair tables' cutoff (after the cutoff rule ran)."""
+        if self.pair_cutoff is None:
+            raise ValueError("no pair tables in this model")
+        return self.pair_cutoff
+
+    @property
+    def wall_cut(self) -> Cutoff:
+        if self.wall_cutoff is None:
+            raise ValueError("no wall tables in this model")
+        return self.wall_cutoff
 
     def pair_terms(self, ti: int, tj: int):
         return sum_pair_terms(self.pair_effects, self.particle_state(ti), self.particle_state(tj), self.medium)
@@ -211,10 +224,10 @@ def build_model(scene: Scene) -> Model:
         field_ref = 0.0
     young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
     model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
-                  bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young)
+                  bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young,
+                  Medium(data["particles"]["hamaker_J"], s["eps_r"], T, num["h_min_nm"] * 1e-9))
     model.effects = effects
     model.pair_effects = [e for e in effects if type(e).pair_terms is not Effect.pair_terms]
-    model.medium = Medium(data["particles"]["hamaker_J"], s["eps_r"], T, num["h_min_nm"] * 1e-9)
     model.wall = next((w for e in effects if (w := e.wall_state(model)) is not None), None)
     model.field_max_V_m = max([field_ref] + [f for e in effects if (f := e.max_field_V_m(model)) is not None])
     if model.wall_dlvo:

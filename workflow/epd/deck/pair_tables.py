@@ -61,7 +61,7 @@ def table_range_um(model, ci, cj):
     num = model.data["numerics"]
     a1, a2 = model.classes[ci - 1].radius_m, model.classes[cj - 1].radius_m
     contact_um = U.length_to_lammps(a1 + a2)
-    h_cut = model.pair_cutoff.h_used_m
+    h_cut = model.pair_cut.h_used_m
     r_cut = round(contact_um + U.length_to_lammps(h_cut), 6)
     r_inner = round(contact_um * (1.0 - num["table_inner_overlap"]), 6)
     hmin_um = U.length_to_lammps(num["h_min_nm"] * 1e-9)
@@ -136,7 +136,7 @@ def _build_tables(model: Model) -> None:
 def _felt_report(model: Model) -> None:
     """Cutoff and felt landscape of every pair of state bins (and size classes) into table_report."""
     num, kT = model.data["numerics"], model.medium.kT
-    c = model.pair_cutoff
+    c = model.pair_cut
     lands = []
     S = len(model.classes)
     for ti in range(1, model.n_types + 1):

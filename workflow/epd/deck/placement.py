@@ -38,7 +38,7 @@ def _gap_beyond_barrier_um(model: Model) -> float:
     d = model.data
     t = model.type_id(model.bulk_bin, min(model.classes, key=lambda c: c.radius_m).index)
     land = felt_landscape(model.felt_pair(t, t), model.medium.kT)
-    if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
+    if land.barrier_kT is None or land.barrier_h_m is None or land.barrier_kT <= BARRIER_KT:
         return 0.0
     gap_um = U.length_to_lammps(1.25 * land.barrier_h_m)
     if gap_um > U.length_to_lammps(d["numerics"]["min_gap_nm"] * 1e-9):

@@ -38,7 +38,7 @@ def shipped_files(scene_name: str) -> dict[str, str]:
         man = {"scene": scene_name, "scene_sha256": deck.scene.sha256, "epd_version": __version__,
                "regenerate": f"epd deck {scene_name} -o DIR", "table_report": dict(deck.table_report),
                "state_bins": [{"ph_lo": b.ph_lo, "ph_hi": b.ph_hi, "ph": b.ph, "zeta_V": b.zeta_V,
-                               "kappa_per_m": b.kappa_per_m} for b in deck._model.bins],
+                               "kappa_per_m": b.kappa_per_m} for b in (deck._model.bins if deck._model else [])],
                "files": {k: {"bytes": len(v.encode()), "sha256": hashlib.sha256(v.encode()).hexdigest()}
                          for k, v in sorted(tables.items())}}
         out[f"potentials/{scene_name}.tables.json"] = json.dumps(man, indent=2, sort_keys=True) + "\n"

@@ -76,7 +76,7 @@ def wall_range_um(model, c) -> tuple[float, float, float | None, float]:
     """(y_inner, y_cut, y_split or None, y_kink) in um for size class c (1-based): centre distance from y = 0."""
     num = model.data["numerics"]
     a_um = U.length_to_lammps(model.classes[c - 1].radius_m)
-    h_cut = U.length_to_lammps(model.wall_cutoff.h_used_m)  # the cutoff rule on the sphere-plate terms
+    h_cut = U.length_to_lammps(model.wall_cut.h_used_m)  # the cutoff rule on the sphere-plate terms
     y_cut = round(a_um + h_cut, 6)
     y_in = round(a_um * (1.0 - 2.0 * num["table_inner_overlap"]), 6)
     hmin_um = U.length_to_lammps(num["h_min_nm"] * 1e-9)
@@ -114,7 +114,7 @@ def _build_wall_tables(model: Model) -> None:
                          "force_floor_N": float(U.force_from_lammps(floor)), "tolerance": tol, "zeta_wall_V": zw,
                          "hamaker_J": H}
     model.wall_report["bytes"] = sum(len(v.encode()) for v in _wall_table_files(model).values())
-    c, kT = model.wall_cutoff, model.medium.kT
+    c, kT = model.wall_cut, model.medium.kT
     lands = []
     for t in range(1, model.n_types + 1):
         land = felt_landscape(model.felt_wall(t), kT)
