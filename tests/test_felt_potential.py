@@ -7,12 +7,18 @@ inward from the table cutoff.
 
 import numpy as np
 import pytest
-
 from epd.constants import K_B, ZRO2_HAMAKER
 from epd.deck import build_deck
 from epd.effects import make_effect
-from epd.pair_potential import (Medium, ParticleState, cutoff_gap, felt_landscape, omitted_work_at, pair_potential,
-                                sum_pair_terms)
+from epd.pair_potential import (
+    Medium,
+    ParticleState,
+    cutoff_gap,
+    felt_landscape,
+    omitted_work_at,
+    pair_potential,
+    sum_pair_terms,
+)
 from epd.physics import dlvo
 from epd.scene import load_scene, shipped_scenes
 

@@ -3,11 +3,15 @@
 import mpmath as mp
 import numpy as np
 import pytest
-
 from epd.constants import ZRO2_HAMAKER
 from epd.physics import dlvo
-from epd.physics.retardation import (GREGORY_B, retarded_vdw_energy, retarded_vdw_energy_sphere_plate,
-                                     retarded_vdw_force, retarded_vdw_force_sphere_plate)
+from epd.physics.retardation import (
+    GREGORY_B,
+    retarded_vdw_energy,
+    retarded_vdw_energy_sphere_plate,
+    retarded_vdw_force,
+    retarded_vdw_force_sphere_plate,
+)
 
 A = 420e-9
 LAM = 100e-9

@@ -12,11 +12,10 @@ tests/analysis/test_paper_states.py analyses real simulation output without re-r
 
 from __future__ import annotations
 
+import json
 import shutil
 import sys
 from pathlib import Path
-
-import json
 
 HERE = Path(__file__).resolve().parent
 SCENES = ("paper_stable", "paper_flocculated", "paper_coagulated")

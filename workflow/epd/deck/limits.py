@@ -9,9 +9,9 @@ import numpy as np
 
 from .. import lammps_units as U
 from ..constants import K_B
+from ..effects.base import Loads
 from ..errors import InputError
 from ..pair_potential import felt_landscape
-from ..effects.base import Loads
 from ..physics import contact
 from .pair_tables import _pair_functions, table_range_um
 from .wall_tables import _wall_functions, wall_range_um

@@ -12,8 +12,16 @@ from ..constants import K_B
 from ..contract import OVERDAMPED
 from ..effects import REGISTRY, Effect, make_effect
 from ..errors import InputError
-from ..pair_potential import (Cutoff, Medium, ParticleState, WallState, pair_potential, sum_pair_terms,
-                              sum_wall_terms, wall_potential)
+from ..pair_potential import (
+    Cutoff,
+    Medium,
+    ParticleState,
+    WallState,
+    pair_potential,
+    sum_pair_terms,
+    sum_wall_terms,
+    wall_potential,
+)
 from ..physics import electrochem, mobility
 from ..physics.zeta import ZetaCurve
 from ..scene import Scene

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -87,7 +86,6 @@ def _place(model: Model) -> None:
     # cell list on a grid of the largest contact distance
     cell = 2 * radii_um.max() + gap
     nx = max(1, int(size[0] // cell))
-    ny = max(1, int(math.ceil(h / cell)) + 1)
     nz = max(1, int(size[2] // cell)) if dim == 3 else 1
     grid: dict = {}
     attempts_max = 2000 * n + 100000

@@ -9,8 +9,16 @@ import numpy as np
 
 from .. import __version__
 from .. import lammps_units as U
-from ..contract import (DATA_FILE, DUMP_COLUMNS, DUMP_FILE, DUMP_ID, TABLE_FILE, TABLE_FILE_FAR,
-                        WALL_TABLE_FILE, WALL_TABLE_FILE_FAR)
+from ..contract import (
+    DATA_FILE,
+    DUMP_COLUMNS,
+    DUMP_FILE,
+    DUMP_ID,
+    TABLE_FILE,
+    TABLE_FILE_FAR,
+    WALL_TABLE_FILE,
+    WALL_TABLE_FILE_FAR,
+)
 from .wall_tables import wall_range_um
 
 if TYPE_CHECKING:
@@ -171,7 +179,7 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     v = ctx.var
     # settings
     dt = v("dt", U.time_to_lammps(model.dt_s), f"time step (us) = {model.dt_s:.6g} s")
-    n_steps = v("n_steps", model.n_steps, "steps of the whole run")
+    v("n_steps", model.n_steps, "steps of the whole run")  # used by the run section (Deck.text)
     skin = v("neighbor_skin", U.length_to_lammps(d["numerics"]["neighbor_skin_nm"] * 1e-9), "neighbor skin (um)")
     settings = []
     if resume is None:

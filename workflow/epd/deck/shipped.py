@@ -8,7 +8,6 @@ from .. import __version__
 from ..contract import DATA_FILE
 from .build import build_deck
 
-
 # ---------------------------------------------------------------------------------------------
 # shipped decks (lammps_inputs/, potentials/), kept in sync by tests/test_shipped_decks.py
 

@@ -6,10 +6,9 @@ import numpy as np
 
 from ..constants import K_B
 from ..errors import InputError
-from ..physics import contact
 from ..fields import F
+from ..physics import contact
 from .base import Effect
-
 
 OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under the largest load
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from .. import lammps_units as U
 from ..errors import InputError
-from ..physics import mobility
 from ..fields import F
+from ..physics import mobility
 from .base import Effect
 
 

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from ..errors import InputError
-from ..pair_potential import WallState
 from ..fields import F
+from ..pair_potential import WallState
 from .base import Effect
 
 

@@ -6,8 +6,8 @@ import numpy as np
 
 from .. import lammps_units as U
 from ..contract import STATE_COLUMNS
-from ..physics import electrochem, mobility
 from ..fields import F
+from ..physics import electrochem, mobility
 from .base import Effect
 
 

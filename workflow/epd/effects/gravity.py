@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..physics.gravity import net_weight_N
 from ..fields import F
+from ..physics.gravity import net_weight_N
 from .base import Effect
 
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+from ..fields import F
 from ..pair_potential import Term
 from ..physics import retardation as R
-from ..fields import F
 from .base import Effect
 
 
