@@ -19,8 +19,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 SCENES = ("paper_stable", "paper_flocculated", "paper_coagulated")
-#: simulated seconds of the reference runs (the shipped scenes run 2 s); coagulated: dt 3.6e-8 s
-DURATION_S = {"paper_stable": 1.0, "paper_flocculated": 1.0, "paper_coagulated": 0.4}
+#: simulated seconds of the reference runs (the shipped scenes run 2 s; the stable deposit needs all of them)
+DURATION_S = {"paper_stable": 2.0, "paper_flocculated": 1.0, "paper_coagulated": 0.4}
 EVERY_S = {"paper_stable": 0.2, "paper_flocculated": 0.2, "paper_coagulated": 0.1}
 
 
@@ -46,8 +46,9 @@ def thin(src: Path, dst: Path, dt_s: float, every_s: float) -> int:
                 kept += _emit(block, out, dt_s, every_s)
                 block = []
             block.append(line)
-        if block:
-            kept += _emit(block, out, dt_s, every_s)
+        if block:  # the last frame always (the end of the run need not fall on a multiple of every_s)
+            out.writelines(block)
+            kept += 1
     return kept
 
 
