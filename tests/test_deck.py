@@ -186,3 +186,26 @@ def test_electrolysis_handler_sets_state_from_ph_model():
         b = m.bins[(t - 1) // len(m.classes)]
         assert b.ph_lo - 1e-9 <= p <= b.ph_hi + 1e-9
     assert np.all(np.sign(q) == np.sign(zeta))
+
+
+def test_the_deck_names_no_effect():
+    """epd/deck/ sums what effects contribute: no effect name appears in it as a string."""
+    from pathlib import Path
+
+    from epd.effects import REGISTRY
+
+    root = Path(__file__).resolve().parents[1] / "workflow" / "epd" / "deck"
+    for p in root.glob("*.py"):
+        text = p.read_text()
+        for name in REGISTRY:
+            assert f'"{name}"' not in text and f"'{name}'" not in text, (p.name, name)
+
+
+def test_deck_variables_refuse_a_second_value():
+    from epd.deck import DeckContext
+
+    d = deck_of(["drag"])
+    ctx = DeckContext(d._model)
+    assert ctx.var("x", 1.0) == ctx.var("x", 1.0) == "${x}"
+    with pytest.raises(ValueError, match="registered twice"):
+        ctx.var("x", 2.0)

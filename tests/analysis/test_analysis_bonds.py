@@ -75,3 +75,28 @@ def test_settings_are_checked():
         BondClassifier(bound_kT=-1)
     with pytest.raises(InputError, match="search_gap_m"):
         BondClassifier(search_gap_m=0.0)
+
+
+def test_the_classifier_uses_the_runs_cutoff_and_says_which_potential():
+    """A run's interaction (pair effects, cutoff) gives the felt energy; a foreign dump is judged uncut, and says so."""
+    from epd.analysis.bonds import felt_potential, potential_description
+    from epd.pair_potential import ParticleState
+
+    foreign = Interaction(zeta_V=0.035, kappa_per_m=1e8, source="defaults")
+    run = Interaction(zeta_V=0.035, kappa_per_m=1e8, source="run.json", cutoff_h_m=537e-9,
+                      pair_effects=(("van_der_waals", ()), ("double_layer", ())))
+    assert "not cut" in potential_description(foreign) and "assumed" in potential_description(foreign)
+    assert "537 nm" in potential_description(run) and "the run's pair effects" in potential_description(run)
+    assert foreign.to_dict()["potential"] == potential_description(foreign)
+    s = ParticleState(A, 0.035, 1e8)
+    kT = K_B * run.temperature_K
+    h = np.array([60e-9, 300e-9, 600e-9])
+    e_run = felt_potential(run, s, s).energy(h) / kT
+    e_ideal = dlvo_energy(h, A, A, 0.035, 0.035, 1e8, run.hamaker_J, run.eps_r, run.h_min_m) / kT
+    assert e_run[2] == 0.0  # beyond the cutoff nothing is felt
+    assert e_run[0] - e_ideal[0] == pytest.approx(-e_ideal_at(537e-9, run) / kT, abs=1e-9)
+    assert np.allclose(felt_potential(foreign, s, s).energy(h) / kT, e_ideal)
+
+
+def e_ideal_at(h, it):
+    return float(dlvo_energy(h, A, A, 0.035, 0.035, 1e8, it.hamaker_J, it.eps_r, it.h_min_m))
