@@ -86,7 +86,7 @@ class StateHandler:
         return cls(m.conditions, m.zeta_curve, m.bin_edges, len(m.classes), [c.radius_m for c in m.classes],
                    [c.gamma for c in m.classes], m.field_ref_lammps if m.field_ref_lammps else 1.0,
                    "drift" in m.names, m.data["suspension"]["viscosity_Pa_s"], m.data["suspension"]["eps_r"],
-                   m.n_types if m.wall_tables else 0)
+                   m.n_types if m.wall_dlvo else 0)
 
     def state(self, y_m, t_s, radius_m):
         """(type, q, pH, zeta_V, kappa_per_m) for atoms at heights y_m (m) at time t_s (s)."""
