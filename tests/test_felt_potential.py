@@ -100,8 +100,9 @@ def test_shipped_scene_felt_landscape_matches_analytic(name):
     """Felt (LAMMPS tables, force integrated from the cutoff) vs analytic DLVO: 0.1 kT wherever |V| > 0.1 kT."""
     deck = build_deck(load_scene(name))
     m = deck._model
-    if not m.tables:
-        pytest.skip("no pair tables")
+    if not m.tables:  # a scene without pair effects: nothing is felt, no table, no cutoff
+        assert not m.pair_effects and m.pair_cutoff is None and "felt_landscapes" not in deck.table_report
+        return
     assert not deck.warnings  # shipped scenes need no truncation warning
     d = m.data
     H = d["particles"]["hamaker_J"] if any(e.name == "van_der_waals" for e in m.pair_effects) else 0.0

@@ -138,9 +138,13 @@ def _felt_report(model: Model) -> None:
     num, kT = model.data["numerics"], model.medium.kT
     c = model.pair_cut
     lands = []
+    at_cut: dict[str, float] = {}  # |V| of each term at the cutoff, worst type pair (kT)
     S = len(model.classes)
     for ti in range(1, model.n_types + 1):
         for tj in range(ti, model.n_types + 1):
+            for term in model.pair_terms(ti, tj):
+                v = abs(float(np.asarray(term.energy(np.array([c.h_used_m])))[0])) / kT
+                at_cut[term.name] = max(at_cut.get(term.name, 0.0), v)
             land = felt_landscape(model.felt_pair(ti, tj), kT)
             (bi, ci), (bj, cj) = divmod(ti - 1, S), divmod(tj - 1, S)
             lands.append({"types": [ti, tj], "bins": [bi, bj], "size_classes": [ci + 1, cj + 1], **land.to_dict(),
@@ -148,7 +152,7 @@ def _felt_report(model: Model) -> None:
     model.table_report.update({
         "cutoff_h_nm": c.h_used_m * 1e9, "cutoff_wanted_h_nm": c.h_wanted_m * 1e9,
         "cutoff_tolerance_kT": num["cutoff_tolerance_kT"], "omitted_kT": c.omitted_J / kT,
-        "truncated": c.capped, "felt_landscapes": lands,
+        "truncated": c.capped, "truncated_kT": at_cut, "felt_landscapes": lands,
         "cutoff_note": (f"cutoff rule: tables end {c.h_used_m * 1e9:.4g} nm beyond contact, where the omitted work "
                         f"is {c.omitted_J / kT:.3g} kT (tolerance numerics.cutoff_tolerance_kT = "
                         f"{num['cutoff_tolerance_kT']:g} kT" + (f"; CAPPED, the rule wants {c.h_wanted_m * 1e9:.5g} nm"
