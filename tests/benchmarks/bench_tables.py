@@ -12,8 +12,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 from epd.lammps_runtime import new_lammps
 from epd.physics.dlvo import dlvo_energy, dlvo_force
 from epd.tables import PairSpec, table_file_text, tabulate_pairs
