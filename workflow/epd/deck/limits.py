@@ -9,9 +9,9 @@ import numpy as np
 
 from .. import lammps_units as U
 from ..constants import K_B
+from ..effects.base import Loads
 from ..errors import InputError
 from ..pair_potential import felt_landscape
-from ..effects.base import Loads
 from ..physics import contact
 from .pair_tables import _pair_functions, table_range_um
 from .wall_tables import _wall_functions, wall_range_um
@@ -101,7 +101,7 @@ def _time_step(model: Model) -> None:
         else:
             dt = _round_down_2_digits(num["dt_safety"] * limit)
     elif dt > limit:
-        which = min(limits, key=limits.get)
+        which = min(limits, key=lambda k: limits[k])
         suggest = _round_down_2_digits(num["dt_safety"] * limit)
         if not num["allow_unstable_dt"]:
             raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -38,7 +37,7 @@ def _gap_beyond_barrier_um(model: Model) -> float:
     d = model.data
     t = model.type_id(model.bulk_bin, min(model.classes, key=lambda c: c.radius_m).index)
     land = felt_landscape(model.felt_pair(t, t), model.medium.kT)
-    if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
+    if land.barrier_kT is None or land.barrier_h_m is None or land.barrier_kT <= BARRIER_KT:
         return 0.0
     gap_um = U.length_to_lammps(1.25 * land.barrier_h_m)
     if gap_um > U.length_to_lammps(d["numerics"]["min_gap_nm"] * 1e-9):
@@ -87,7 +86,6 @@ def _place(model: Model) -> None:
     # cell list on a grid of the largest contact distance
     cell = 2 * radii_um.max() + gap
     nx = max(1, int(size[0] // cell))
-    ny = max(1, int(math.ceil(h / cell)) + 1)
     nz = max(1, int(size[2] // cell)) if dim == 3 else 1
     grid: dict = {}
     attempts_max = 2000 * n + 100000
