@@ -7,6 +7,7 @@ inward from the table cutoff.
 
 import numpy as np
 import pytest
+
 from epd.constants import K_B, ZRO2_HAMAKER
 from epd.deck import build_deck
 from epd.effects import make_effect

@@ -14,12 +14,13 @@ Measured here: worst |W - V| 0.05 kT, well -3.79 kT sampled vs -3.81 kT analytic
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
+
 from epd.constants import K_B
 from epd.deck import build_deck
 from epd.lammps_runtime import new_lammps
 from epd.physics import dlvo, electrochem
 from epd.scene import scene_from_dict
-from scipy.optimize import brentq
 
 pytestmark = pytest.mark.lammps
 

@@ -130,7 +130,7 @@ def _main(argv):
     marker = folder.parent / "marker" if mode == "callback" else None
     try:
         run_deck(_deck(mode, marker), folder, progress=False, comm=None, chunk_steps=100 if mode == "callback" else None)
-    except BaseException as exc:  # noqa: BLE001 - the CLI's error path
+    except BaseException as exc:
         code, line = error_line(exc)
         print(f"epd run: {line}", file=sys.stderr)
         os._exit(code)

@@ -36,7 +36,7 @@ def rsa(target_fraction, lx, ly, radii_choice=(A,), rng=None, max_tries=2_000_00
     rng = rng or np.random.default_rng(0)
     amax = max(radii_choice)
     cell = 2 * amax
-    nxc, nyc = int(lx // cell), int(ly // cell) + 1
+    nxc = int(lx // cell)
     grid = {}
     pts, rad = [], []
     area, total = 0.0, lx * ly

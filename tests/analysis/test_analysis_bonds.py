@@ -46,7 +46,7 @@ def test_three_landscapes(debye, expected):
     kinds = [got.get(k, (NONE, None, None))[0] for k in range(len(GAPS))]
     assert kinds == expected, (debye, kinds)
     kT = K_B * 298.0
-    for k, (_, e, h) in got.items():  # energies are the lead's dlvo_energy at the measured gap
+    for _, e, h in got.values():  # energies are the lead's dlvo_energy at the measured gap
         assert e == pytest.approx(dlvo_energy(h, A, A, 0.035, 0.035, 1 / debye) / kT, rel=1e-4, abs=1e-3)
 
 

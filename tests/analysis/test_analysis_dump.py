@@ -42,7 +42,7 @@ def test_arguments_without_run_json(tmp_path):
     # a dump in nm without radius column, box shifted: positions keep absolute coordinates
     path = tmp_path / "own.dump"
     with open(path, "w") as fh:
-        fh.write("ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n%d\nITEM: BOX BOUNDS pp ff pp\n" % len(p))
+        fh.write(f"ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n{len(p)}\nITEM: BOX BOUNDS pp ff pp\n")
         fh.write(f"0 {lx * 1e9}\n-500 {20 * A * 1e9}\n-1 1\nITEM: ATOMS id type x y z\n")
         for k, (x, y) in enumerate(p):
             fh.write(f"{k + 1} 1 {x * 1e9} {y * 1e9} 0\n")

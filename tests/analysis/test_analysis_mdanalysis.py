@@ -9,8 +9,16 @@ import pytest
 from analysis_synthetic import A, dump_2d, hex_deposit, write_run_json
 from MDAnalysis.analysis.base import AnalysisBase
 
-from epd.analysis import (BondOrder, Clusters, CoagulationTime, Deposit, DepositAnalysis, PackingDensity,
-                          SuspensionState, write_dump)
+from epd.analysis import (
+    BondOrder,
+    Clusters,
+    CoagulationTime,
+    Deposit,
+    DepositAnalysis,
+    PackingDensity,
+    SuspensionState,
+    write_dump,
+)
 from epd.cli import main
 from epd.errors import InputError
 

@@ -19,9 +19,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from test_run import mini_deck  # noqa: E402
+from test_run import mini_deck
 
-from epd.run import run_deck  # noqa: E402
+from epd.run import run_deck
 
 
 def _deck(n, steps, every, handlers):

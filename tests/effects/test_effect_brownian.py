@@ -1,9 +1,9 @@
 """Free Brownian particles: MSD = 4 D t in 2D and 6 D t in 3D to 5 %."""
 
 import pytest
+from lammps_helpers import deck_from, setup_lammps
 
 from epd.physics import mobility
-from lammps_helpers import deck_from, setup_lammps
 
 pytestmark = pytest.mark.lammps
 

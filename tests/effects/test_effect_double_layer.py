@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from lammps_helpers import deck_from, setup_lammps
 
 from epd import lammps_units as U
 from epd.physics import dlvo
-from lammps_helpers import deck_from, setup_lammps
 
 pytestmark = pytest.mark.lammps
 

@@ -7,9 +7,9 @@ v(t) = (F/gamma) (1 - exp(-t/tau)).
 
 import numpy as np
 import pytest
+from lammps_helpers import deck_from, setup_lammps
 
 from epd.physics import mobility
-from lammps_helpers import deck_from, setup_lammps
 
 pytestmark = pytest.mark.lammps
 

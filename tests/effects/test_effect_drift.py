@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from lammps_helpers import deck_from, setup_lammps
 
 from epd import lammps_units as U
 from epd.lammps_runtime import new_lammps
 from epd.physics import electrochem, mobility
-from lammps_helpers import deck_from, setup_lammps
 
 pytestmark = pytest.mark.lammps
 

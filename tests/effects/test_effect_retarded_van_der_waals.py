@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from epd.constants import K_B
 from epd.deck import build_deck
 from epd.errors import InputError

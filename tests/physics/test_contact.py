@@ -1,8 +1,15 @@
 import numpy as np
 import pytest
 
-from epd.physics.contact import (effective_modulus, effective_radius, hertz_force, hertz_overlap_for_force,
-                                 hertz_stiffness, inertial_dt_limits, overdamped_dt_limit)
+from epd.physics.contact import (
+    effective_modulus,
+    effective_radius,
+    hertz_force,
+    hertz_overlap_for_force,
+    hertz_stiffness,
+    inertial_dt_limits,
+    overdamped_dt_limit,
+)
 from epd.physics.mobility import stokes_drag
 
 

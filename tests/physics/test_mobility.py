@@ -1,8 +1,14 @@
 import numpy as np
 import pytest
 
-from epd.physics.mobility import (diffusion_coefficient, drift_force, drift_velocity, electrophoretic_mobility,
-                                  henry_function, stokes_drag)
+from epd.physics.mobility import (
+    diffusion_coefficient,
+    drift_force,
+    drift_velocity,
+    electrophoretic_mobility,
+    henry_function,
+    stokes_drag,
+)
 
 A = 420e-9
 

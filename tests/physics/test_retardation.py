@@ -3,6 +3,7 @@
 import mpmath as mp
 import numpy as np
 import pytest
+
 from epd.constants import ZRO2_HAMAKER
 from epd.physics import dlvo
 from epd.physics.retardation import (

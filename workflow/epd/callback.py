@@ -194,13 +194,13 @@ class Dispatcher:
 
     # -- the callback -------------------------------------------------------------------------
 
-    def _callback(self, caller, ntimestep, nlocal, tag, x, fext) -> None:  # noqa: ARG002
+    def _callback(self, caller, ntimestep, nlocal, tag, x, fext) -> None:
         # Never let an exception escape into ctypes: it would be printed and lost.
         t0 = time.perf_counter()
         try:
             fext[:] = 0.0
             self.dispatch(int(ntimestep), int(nlocal), tag, x)
-        except BaseException as exc:  # noqa: BLE001 - recorded and re-raised after the run
+        except BaseException as exc:
             self._record(int(ntimestep), exc)
         self.stats.total_s += time.perf_counter() - t0
 
@@ -277,7 +277,7 @@ class Dispatcher:
             try:
                 for handler in self.handlers:
                     handler(ctx)
-            except BaseException as exc:  # noqa: BLE001 - ghosts must still be updated collectively
+            except BaseException as exc:
                 self._record(step, exc)
         t1 = time.perf_counter()
         self.stats.calls += 1
@@ -319,7 +319,7 @@ class Dispatcher:
         comm = self.comm
         if comm is None or comm.Get_size() == 1:
             return ctag, ctype, cq
-        from mpi4py import MPI  # noqa: PLC0415 - only under MPI
+        from mpi4py import MPI
 
         counts = np.array(comm.allgather(len(ctag)), dtype=np.int64)
         total = int(counts.sum())
@@ -396,6 +396,6 @@ _LAMMPS_INT = 0  # lammps.constants.LAMMPS_INT
 
 
 def _mpi_max():
-    from mpi4py import MPI  # noqa: PLC0415
+    from mpi4py import MPI
 
     return MPI.MAX

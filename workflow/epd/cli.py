@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except SystemExit:
         raise
-    except BaseException as exc:  # noqa: BLE001 - the one error path of the CLI
+    except BaseException as exc:
         if debug:
             raise
         code, line = error_line(exc)

@@ -14,7 +14,7 @@ def short(value, limit: int = MAX_VALUE_CHARS) -> str:
     """``repr(value)`` cut to ``limit`` characters (a 30 MB value must not make a 30 MB error line)."""
     try:
         text = repr(value) if not isinstance(value, str) else repr(value[: limit + 1])
-    except Exception:  # noqa: BLE001 - a value whose repr fails is still reported
+    except Exception:
         text = f"<{type(value).__name__}>"
     text = " ".join(text.split())
     if len(text) > limit:
@@ -42,7 +42,7 @@ class InputError(ValueError):
         super().__init__(f"{field}: {short(value)} is not allowed; {allowed}")
 
 
-class UserError(Exception):  # noqa: N818 - the name users and commands already use
+class UserError(Exception):
     """An error caused by user input with a free-form one-line message (exit code 2)."""
 
 
@@ -50,7 +50,7 @@ class SimulationError(RuntimeError):
     """A run that failed: names the scene, the step and the likely cause."""
 
 
-class RunInterrupted(RuntimeError):  # noqa: N818
+class RunInterrupted(RuntimeError):
     """A run stopped by SIGINT/SIGTERM at a chunk boundary, its restart and last dump frame written."""
 
     def __init__(self, message: str, signum: int, step: int):

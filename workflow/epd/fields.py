@@ -107,7 +107,7 @@ class Field:
             if isinstance(value, float):
                 if not value.is_integer():
                     raise InputError(path, value, self.allowed())
-            v = int(value)
+            v: float = int(value)
         else:
             v = float(value)
             if not math.isfinite(v):
@@ -119,5 +119,5 @@ class Field:
         return v
 
 
-def F(kind, default, doc, unit="", lo=None, hi=None, **kw) -> Field:  # noqa: N802 - short declarations
+def F(kind, default, doc, unit="", lo=None, hi=None, **kw) -> Field:
     return Field(kind, default, doc, unit, lo, hi, **kw)

@@ -35,7 +35,7 @@ def preload_libmpi() -> None:
 def lammps_module():
     """Return the ``lammps`` Python module, ready to use."""
     preload_libmpi()
-    import lammps  # noqa: PLC0415 - must follow the preload
+    import lammps
 
     return lammps
 

@@ -44,7 +44,7 @@ class ParticleState:
     """One particle of a pair: radius (m), surface potential (V), Debye parameter (1/m); floats or arrays."""
 
     radius_m: float | np.ndarray
-    zeta_V: float | np.ndarray  # noqa: N815
+    zeta_V: float | np.ndarray
     kappa_per_m: float | np.ndarray
 
 
@@ -52,13 +52,13 @@ class ParticleState:
 class Medium:
     """What every pair shares: Hamaker constant (J), relative permittivity, temperature (K), h_min (m)."""
 
-    hamaker_J: float  # noqa: N815
+    hamaker_J: float
     eps_r: float
-    temperature_K: float  # noqa: N815
+    temperature_K: float
     h_min_m: float
 
     @property
-    def kT(self) -> float:  # noqa: N802
+    def kT(self) -> float:
         from .constants import K_B
 
         return K_B * self.temperature_K
@@ -68,8 +68,8 @@ class Medium:
 class WallState:
     """The cathode as one side of a sphere-plate interaction: zeta (V), Hamaker constant particle/water/wall (J)."""
 
-    zeta_V: float  # noqa: N815
-    hamaker_J: float  # noqa: N815
+    zeta_V: float
+    hamaker_J: float
 
 
 @dataclass(frozen=True)
@@ -137,11 +137,11 @@ class Cutoff:
 
     h_used_m: float
     h_wanted_m: float
-    omitted_J: float  # noqa: N815
+    omitted_J: float
     capped: bool
 
 
-def cutoff_gap(term_sets: Sequence[Sequence[Term]], h_min_m: float, tolerance_J: float, cap_m: float,  # noqa: N803
+def cutoff_gap(term_sets: Sequence[Sequence[Term]], h_min_m: float, tolerance_J: float, cap_m: float,
                round_m: float = 1e-9) -> Cutoff:
     """Smallest gap (rounded up to ``round_m``) beyond which every term set omits at most ``tolerance_J``.
 
@@ -185,13 +185,13 @@ def omitted_work_at(terms: Sequence[Term], h_min_m: float, h_m: float) -> float:
 class FeltLandscape:
     """Features of a felt energy V(h) in kT and m (None where absent); see the module docstring."""
 
-    barrier_kT: float | None  # noqa: N815
+    barrier_kT: float | None
     barrier_h_m: float | None
-    secondary_minimum_kT: float | None  # noqa: N815
+    secondary_minimum_kT: float | None
     secondary_minimum_h_m: float | None
-    energy_at_h_min_kT: float  # noqa: N815
-    energy_at_contact_kT: float  # noqa: N815
-    deepest_well_kT: float | None  # noqa: N815
+    energy_at_h_min_kT: float
+    energy_at_contact_kT: float
+    deepest_well_kT: float | None
     deepest_well_h_m: float | None
     deepest_at_contact: bool
     cutoff_h_m: float | None
@@ -229,7 +229,7 @@ class FeltLandscape:
         return f"{b}; {s}; contact {kt(self.energy_at_contact_kT)}; {d}; {self.regime}"
 
 
-def felt_landscape(pot: Potential, kT: float, h_max_m: float | None = None, n: int = 4000) -> FeltLandscape:  # noqa: N803
+def felt_landscape(pot: Potential, kT: float, h_max_m: float | None = None, n: int = 4000) -> FeltLandscape:
     """Landscape of ``pot`` (scalar states). Extrema: sign changes of the force on a log grid, refined by Brent."""
     from scipy.optimize import brentq
 

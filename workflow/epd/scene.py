@@ -40,6 +40,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -183,7 +184,7 @@ def _section(path, data, spec: dict[str, Field]) -> dict:
 
 
 def _validate_effects(value, integrator: str) -> list[dict]:
-    from .effects import REGISTRY  # noqa: PLC0415 - effects import scene Fields
+    from .effects import REGISTRY
 
     if value is None:
         value = list(DEFAULT_EFFECTS)
@@ -192,6 +193,7 @@ def _validate_effects(value, integrator: str) -> list[dict]:
     out, seen = [], set()
     for i, item in enumerate(value):
         path = f"effects[{i}]"
+        params: Any
         if isinstance(item, str):
             name, params = item, {}
         elif isinstance(item, dict) and len(item) == 1:
@@ -294,13 +296,13 @@ def _validate(raw: dict, base_dir: Path | None) -> dict:
 
     # zeta curve path: resolved relative to the scene file and stored absolute (to_dict() reloads)
     if particles["zeta_csv"] != "default":
-        p = Path(particles["zeta_csv"])
-        if not p.is_absolute() and base_dir is not None:
-            p = base_dir / p
-        if not p.is_file():
+        csv_path = Path(particles["zeta_csv"])
+        if not csv_path.is_absolute() and base_dir is not None:
+            csv_path = base_dir / csv_path
+        if not csv_path.is_file():
             raise InputError("particles.zeta_csv", particles["zeta_csv"], "'default' or an existing CSV file")
-        _check_zeta_csv(p, particles["zeta_csv"])
-        particles["zeta_csv"] = str(p.resolve())
+        _check_zeta_csv(csv_path, particles["zeta_csv"])
+        particles["zeta_csv"] = str(csv_path.resolve())
     _check_geometry(doc)
     return doc
 
@@ -442,7 +444,7 @@ class _StrictLoader(yaml.SafeLoader):
     """SafeLoader that refuses duplicate keys (YAML allows them; the second would silently win)."""
 
     def construct_mapping(self, node, deep=False):
-        seen = {}
+        seen: dict[Any, Any] = {}
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=True)
             try:
@@ -498,7 +500,7 @@ def shipped_scenes() -> list[str]:
 
 def scene_reference_markdown() -> str:
     """docs/scenes.md: every scene key with unit, default and allowed range."""
-    from .effects import REGISTRY  # noqa: PLC0415
+    from .effects import REGISTRY
 
     def rows(prefix, spec):
         out = []

@@ -24,7 +24,7 @@ and in README.md beside this file.
 """
 
 from .base import AnalysisGroup, FrameAnalysis, FrameSource, run_analyses
-from .bonds import Bonds, BondClassifier
+from .bonds import BondClassifier, Bonds
 from .clusters import Clusters
 from .deposit import Deposit, DepositSettings, Region, find_deposit
 from .dump import DumpFrameError, DumpTrajectory, Frame, Interaction, open_dump, write_dump

@@ -54,7 +54,7 @@ class Bonds:
     i: np.ndarray
     j: np.ndarray
     h_m: np.ndarray
-    energy_kT: np.ndarray  # noqa: N815
+    energy_kT: np.ndarray
     kind: np.ndarray
 
     def of_kind(self, *kinds) -> np.ndarray:
@@ -73,7 +73,7 @@ class Bonds:
 
 def pair_effects(interaction: Interaction) -> list:
     """The effect objects whose pair terms make the potential (epd.effects), from ``interaction.pair_effects``."""
-    from ..effects import make_effect  # noqa: PLC0415
+    from ..effects import make_effect
 
     spec = interaction.pair_effects if interaction.pair_effects is not None else DEFAULT_PAIR_EFFECTS
     return [make_effect(name, dict(params)) for name, params in spec]
@@ -101,9 +101,9 @@ def potential_description(interaction: Interaction) -> str:
 class BondClassifier:
     """Classifies pairs by DLVO well (see the module docstring). Settings are checked here."""
 
-    def __init__(self, interaction: Interaction | None = None, bound_kT: float = 1.0,  # noqa: N803
+    def __init__(self, interaction: Interaction | None = None, bound_kT: float = 1.0,
                  search_gap_m: float | None = None, contact_gap_factor: float = 0.25,
-                 psi_quantum_V: float = 0.5e-3, rel_quantum: float = 0.01,  # noqa: N803
+                 psi_quantum_V: float = 0.5e-3, rel_quantum: float = 0.01,
                  zeta_column: str = "d_zeta_V", kappa_column: str = "d_kappa_per_m"):
         if not (np.isfinite(bound_kT) and bound_kT >= 0):
             raise InputError("bound_kT", bound_kT, "a finite energy >= 0 (in kT)")

@@ -146,7 +146,7 @@ class Region:
                 raise InputError(b, hi, f"> {a} = {lo}")
 
     @classmethod
-    def parse(cls, text: str) -> "Region":
+    def parse(cls, text: str) -> Region:
         """From ``"y=2e-6:8e-6"`` or ``"x=0:1e-5,y=2e-6:"`` (m; empty side = unbounded)."""
         kw = {}
         try:

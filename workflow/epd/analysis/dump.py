@@ -36,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import lammps_units as U
 from ..constants import (
     H_MIN_DEFAULT,
     TEMPERATURE,
@@ -43,7 +44,6 @@ from ..constants import (
     ZRO2_HAMAKER,
     ZRO2_RADIUS,
 )
-from .. import lammps_units as U
 from ..errors import InputError
 
 # our runs' length unit is the deck's (epd.lammps_units: units micro, um); the others are for foreign dumps
@@ -85,11 +85,11 @@ class Interaction:
     """
 
     radius_m: float = ZRO2_RADIUS
-    hamaker_J: float = ZRO2_HAMAKER  # noqa: N815
+    hamaker_J: float = ZRO2_HAMAKER
     eps_r: float = WATER_EPS_R
-    temperature_K: float = TEMPERATURE  # noqa: N815
+    temperature_K: float = TEMPERATURE
     h_min_m: float = H_MIN_DEFAULT
-    zeta_V: float = DEFAULT_ZETA_V  # noqa: N815
+    zeta_V: float = DEFAULT_ZETA_V
     kappa_per_m: float = DEFAULT_KAPPA_PER_M
     source: str = "defaults"
     # the pair effects and table cutoff of the run (epd.pair_potential); None: not known (a foreign dump), the
@@ -110,7 +110,7 @@ class Interaction:
             raise InputError("interaction.zeta_V", self.zeta_V, "a finite potential |zeta| < 1 V")
 
     @classmethod
-    def from_mapping(cls, d: dict, source: str) -> "Interaction":
+    def from_mapping(cls, d: dict, source: str) -> Interaction:
         keys = {k: d[k] for k in ("radius_m", "hamaker_J", "eps_r", "temperature_K", "h_min_m", "zeta_V", "kappa_per_m")
                 if k in d and d[k] is not None}
         pe = d.get("pair_effects")
@@ -134,7 +134,7 @@ class Interaction:
         out["cutoff_h_m"] = self.cutoff_h_m
         out["state_bins"] = None if self.state_bins is None else [list(b) for b in self.state_bins]
         out["n_size_classes"] = self.n_size_classes
-        from .bonds import potential_description  # noqa: PLC0415 - bonds imports this module
+        from .bonds import potential_description
 
         out["potential"] = potential_description(self)
         return out
@@ -186,7 +186,7 @@ class Frame:
             self.types = np.ones(n, dtype=int)
 
     @classmethod
-    def from_arrays(cls, positions_m, radii_m, box_lo_m, box_hi_m, periodic=None, **kw) -> "Frame":
+    def from_arrays(cls, positions_m, radii_m, box_lo_m, box_hi_m, periodic=None, **kw) -> Frame:
         """A frame from arrays (SI). ``periodic`` defaults to the contract: x (and z) periodic, y fixed."""
         pos = np.asarray(positions_m, dtype=float)
         if periodic is None:
@@ -203,7 +203,7 @@ class Frame:
         """Time in s (MDAnalysis ``ts.time``); NaN when dt is unknown."""
         return float("nan") if self.time_s is None else float(self.time_s)
 
-    def subset(self, indices) -> "Frame":
+    def subset(self, indices) -> Frame:
         """The frame of the atoms ``indices`` only (an AtomGroup's selection); fresh cache."""
         ix = np.asarray(indices, dtype=np.int64)
         return replace(self, positions_m=self.positions_m[ix], radii_m=self.radii_m[ix], ids=self.ids[ix],

@@ -58,7 +58,7 @@ class PowerDiagram:
     def n(self) -> int:
         return int(self.measure.shape[0])
 
-    def real(self) -> "PowerDiagram":
+    def real(self) -> PowerDiagram:
         """Only the neighbour pairs between real particles (mirror-image walls dropped)."""
         k = ~self.mirror
         return PowerDiagram(self.measure, self.i[k], self.j[k], self.vectors[k], self.weights[k], self.mirror[k],

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .base import READER_OPTIONS, AnalysisGroup, FrameAnalysis, as_source
+from .base import AnalysisGroup, FrameAnalysis, as_source
 from .bonds import KIND_NAMES, BondClassifier
 from .clusters import Clusters
 from .deposit import Deposit, DepositSettings, Region, check_selection

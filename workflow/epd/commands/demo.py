@@ -19,6 +19,7 @@ from ..physics.dlvo import dlvo_landscape
 from ..physics.electrochem import CathodeConditions, local_state, ph_crossing_time_s
 from ..physics.zeta import ZetaCurve
 
+
 def _default_conditions() -> dict:
     """pH0, Mg(OH)2 and current density of the shipped ``default`` scene (the demo's run)."""
     from ..scene import load_scene
@@ -89,7 +90,6 @@ def run(args) -> int:
     from ..analysis import DepositAnalysis, DumpTrajectory
     from ..plotting.snapshot import plot_snapshots
     from ..run import build_scene_deck, run_deck
-
     from ..scene import load_scene
 
     scene = load_scene("default").to_dict()

@@ -14,9 +14,7 @@ import math
 
 import numpy as np
 
-from ..errors import UserError
-from .output import check_output_file
-from ..errors import InputError
+from ..errors import InputError, UserError
 from ..physics.electrochem import (
     CLOSURES,
     PROFILES,
@@ -27,6 +25,7 @@ from ..physics.electrochem import (
     ph_crossing_time_s,
     surface_excess_mol_m3,
 )
+from .output import check_output_file
 
 IEP_DEFAULT = 6.3  # ZrO2 isoelectric point (shared/physics.md)
 MAX_POINTS = 100_000

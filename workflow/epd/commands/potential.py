@@ -15,9 +15,9 @@ import numpy as np
 
 from ..constants import H_MIN_DEFAULT, K_B, TEMPERATURE, WATER_EPS_R, ZRO2_HAMAKER
 from ..errors import InputError
-from .output import check_output_file
 from ..physics.debye import kappa_from_ionic_strength
 from ..physics.dlvo import dlvo_energy, dlvo_landscape, edl_energy, vdw_energy
+from .output import check_output_file
 
 
 def register(subparsers) -> None:

@@ -38,7 +38,7 @@ class SizeClass:
     fraction: float
     gamma: float  # kg/s
     mass: float  # kg
-    D: float  # noqa: N815 - m^2/s
+    D: float
 
     @property
     def group(self) -> str:
@@ -51,7 +51,7 @@ class StateBin:
     ph_lo: float
     ph_hi: float
     ph: float
-    zeta_V: float  # noqa: N815
+    zeta_V: float
     kappa_per_m: float
 
 
@@ -73,8 +73,8 @@ class Model:
     bulk_kappa: float
     conditions: object
     zeta_curve: ZetaCurve
-    field_ref_V_m: float  # noqa: N815
-    young_used_Pa: float  # noqa: N815
+    field_ref_V_m: float
+    young_used_Pa: float
     medium: Medium  # what every pair shares (Hamaker, eps_r, T, h_min)
     tables: list = field(default_factory=list)
     table_n: list = field(default_factory=list)
@@ -96,7 +96,7 @@ class Model:
     effects: list = field(default_factory=list)  # the scene's effects (objects), registry order
     pair_effects: list = field(default_factory=list)  # those with pair (and wall) terms
     wall: WallState | None = None  # the cathode as a sphere-plate partner, when an effect asks for wall tables
-    field_max_V_m: float = 0.0  # noqa: N815 - the largest field any particle meets during the run
+    field_max_V_m: float = 0.0
     pair_cutoff: Cutoff | None = None
     wall_cutoff: Cutoff | None = None
 

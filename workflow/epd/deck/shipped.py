@@ -22,10 +22,10 @@ def shipped_files(scene_name: str) -> dict[str, str]:
     ``potentials/<scene>.tables.json`` with the parameters and SHA-256 of each table file
     (``epd deck <scene> -o DIR`` regenerates them; the run driver writes them into the run folder).
     """
-    import hashlib  # noqa: PLC0415
-    import json  # noqa: PLC0415
+    import hashlib
+    import json
 
-    from ..scene import load_scene  # noqa: PLC0415
+    from ..scene import load_scene
 
     deck = build_deck(load_scene(scene_name))
     out = {f"lammps_inputs/{scene_name}/in.lammps": deck.text(),
@@ -46,7 +46,7 @@ def shipped_files(scene_name: str) -> dict[str, str]:
 
 def write_shipped(repo_root, names=None) -> list[Path]:
     """Regenerate the shipped decks into the repository (``python -m epd.deck``)."""
-    from ..scene import shipped_scenes  # noqa: PLC0415
+    from ..scene import shipped_scenes
 
     written = []
     for name in names or shipped_scenes():

@@ -61,7 +61,7 @@ def _wall_functions(model, t):
     """
     a = model.classes[(t - 1) % len(model.classes)].radius_m
     pot = wall_potential(model.pair_effects, model.particle_state(t), model.wall_state(), model.medium, None)
-    force_N, energy_J = pot.ideal_force, pot.ideal_energy  # noqa: N806
+    force_N, energy_J = pot.ideal_force, pot.ideal_energy
 
     def force(y_um):
         return U.force_to_lammps(force_N(U.length_from_lammps(np.asarray(y_um, dtype=float)) - a))

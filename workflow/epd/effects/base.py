@@ -27,10 +27,10 @@ class Loads:
     """What the deck knows before the limits: the push on a particle (N, the sum of ``max_load_N``), the largest
     pair and wall attractions (N), and whether the primary minimum at a pair / at the wall is reachable."""
 
-    push_N: float  # noqa: N815
-    pair_attraction_N: float  # noqa: N815
+    push_N: float
+    pair_attraction_N: float
     pair_reachable: bool
-    wall_attraction_N: float  # noqa: N815
+    wall_attraction_N: float
     wall_reachable: bool
 
 
@@ -100,15 +100,15 @@ class Effect:
         """The pH range the effect makes the suspension reach (state bins), or None (the bulk pH only)."""
         return None
 
-    def field_V_m(self, bulk_field_V_m: float) -> float | None:  # noqa: N802
+    def field_V_m(self, bulk_field_V_m: float) -> float | None:
         """The reference field the effect imposes (V/m), or None."""
         return None
 
-    def max_field_V_m(self, model) -> float | None:  # noqa: N802
+    def max_field_V_m(self, model) -> float | None:
         """The largest local field the effect produces during the run (V/m), or None."""
         return None
 
-    def max_load_N(self, model) -> float:  # noqa: N802
+    def max_load_N(self, model) -> float:
         """The largest compressive push on one particle from this effect (N): sets the contact load."""
         return 0.0
 

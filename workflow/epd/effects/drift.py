@@ -40,7 +40,7 @@ class Drift(Effect):
             ctx.add_initial([f"set group {c.group} charge {qv}"])
         return self.section("electrophoretic drift", lines)
 
-    def field_V_m(self, bulk_field_V_m: float) -> float | None:  # noqa: N802
+    def field_V_m(self, bulk_field_V_m: float) -> float | None:
         if self.params["field_V_m"] != "auto":
             return float(self.params["field_V_m"])
         if not bulk_field_V_m > 0:
@@ -57,7 +57,7 @@ class Drift(Effect):
                                  s["viscosity_Pa_s"], s["eps_r"])
         return float(U.efield_charge_to_lammps(f, model.field_ref_lammps))
 
-    def max_load_N(self, model) -> float:  # noqa: N802
+    def max_load_N(self, model) -> float:
         s = model.data["suspension"]
         return float(mobility.drift_force(max(abs(b.zeta_V) for b in model.bins), max(b.kappa_per_m for b in model.bins),
                                           max(c.radius_m for c in model.classes), model.field_max_V_m,

@@ -63,7 +63,7 @@ class Electrolysis(Effect):
         lo, hi = electrochem.ph_range(conditions, duration_s, x_max_m=height_m)
         return float(lo), float(hi)
 
-    def max_field_V_m(self, model) -> float | None:  # noqa: N802
+    def max_field_V_m(self, model) -> float | None:
         t = model.data["process"]["duration_s"] * np.linspace(0, 1, 201) ** 2
         return float(np.max(electrochem.local_state(model.conditions, 0.0, t).field_V_m))
 

@@ -29,10 +29,10 @@ class Gravity(Effect):
             lines.append(f"fix gravity_s{c.index} {c.group} addforce 0.0 {fv} 0.0")
         return self.section("gravity and buoyancy", lines)
 
-    def _weight_N(self, model, radius_m) -> float:  # noqa: N802
+    def _weight_N(self, model, radius_m) -> float:
         d = model.data
         return float(net_weight_N(radius_m, d["particles"]["density_kg_m3"], d["suspension"]["fluid_density_kg_m3"],
                                   self.params["g_m_s2"]))
 
-    def max_load_N(self, model) -> float:  # noqa: N802
+    def max_load_N(self, model) -> float:
         return max(abs(self._weight_N(model, c.radius_m)) for c in model.classes)

@@ -13,7 +13,7 @@ def ionic_strength_mol_m3(concentrations_mol_m3, valences):
     ``concentrations_mol_m3`` is a sequence of arrays (one per ion, broadcastable),
     ``valences`` the matching signed integers.
     """
-    total = 0.0
+    total: np.ndarray | float = 0.0
     for c, z in zip(concentrations_mol_m3, valences, strict=True):
         total = total + np.asarray(c, dtype=float) * float(z) ** 2
     return 0.5 * np.asarray(total, dtype=float)

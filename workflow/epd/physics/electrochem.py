@@ -324,13 +324,13 @@ def closure_equilibrium(excess_mol_m3, c_h0_mol_m3, c_mg_mol_m3, kw=KW_MOL2_PER_
     return c_h, c_oh, c_a, c_counter
 
 
-def conductivity_S_m(concentrations_mol_m3, valences, diffusivities_m2_s, temperature_K=TEMPERATURE):  # noqa: N802
+def conductivity_S_m(concentrations_mol_m3, valences, diffusivities_m2_s, temperature_K=TEMPERATURE):
     """Electrolyte conductivity in S/m, Nernst-Einstein: sigma = F^2/(R T) sum z_i^2 D_i c_i.
 
     Sequences of broadcastable concentration arrays (mol/m^3), signed valences and D_i (m^2/s).
     1 mM HCl: 0.0426 S/m.
     """
-    total = 0.0
+    total: np.ndarray | float = 0.0
     for c, z, d in zip(concentrations_mol_m3, valences, diffusivities_m2_s, strict=True):
         total = total + float(z) ** 2 * float(d) * np.asarray(c, dtype=float)
     return FARADAY**2 / (R_GAS * float(temperature_K)) * np.asarray(total, dtype=float)
@@ -367,8 +367,8 @@ class CathodeConditions:
     ph0: float
     mg_mol_m3: float = 0.0
     current_density_A_m2: float = 2.0
-    temperature_K: float = TEMPERATURE  # noqa: N815
-    D_profile: float = D_H  # noqa: N815
+    temperature_K: float = TEMPERATURE
+    D_profile: float = D_H
     closure: str = "paper"
     profile: str = "linear"
     eps_r: float = WATER_EPS_R
@@ -402,7 +402,7 @@ class CathodeConditions:
                 )
 
     @classmethod
-    def from_lab_units(cls, ph0, mg_mM=0.0, current_density_mA_cm2=0.2, **kw):  # noqa: N803
+    def from_lab_units(cls, ph0, mg_mM=0.0, current_density_mA_cm2=0.2, **kw):
         """Construct from mmol/l (= mol/m^3) and mA/cm^2 (x10 -> A/m^2)."""
         j = _finite_number("current_density_mA_cm2", current_density_mA_cm2, "finite >= 0 (mA/cm^2)", lambda v: v >= 0.0)
         return cls(ph0=ph0, mg_mol_m3=mg_mM, current_density_A_m2=10.0 * j, **kw)
@@ -413,7 +413,7 @@ class CathodeConditions:
         return float(c_h_from_ph(self.ph0))
 
     @property
-    def current_density_mA_cm2(self) -> float:  # noqa: N802
+    def current_density_mA_cm2(self) -> float:
         return self.current_density_A_m2 / 10.0
 
 
@@ -426,16 +426,16 @@ class LocalState:
     conductivity_S_m; field_V_m = j / sigma.
     """
 
-    pH: np.ndarray  # noqa: N815
-    c_H: np.ndarray  # noqa: N815
-    c_OH: np.ndarray  # noqa: N815
-    c_Mg: np.ndarray  # noqa: N815
-    c_A: np.ndarray  # noqa: N815
+    pH: np.ndarray
+    c_H: np.ndarray
+    c_OH: np.ndarray
+    c_Mg: np.ndarray
+    c_A: np.ndarray
     c_counter: np.ndarray
     base_excess: np.ndarray
     kappa_per_m: np.ndarray
-    conductivity_S_m: np.ndarray  # noqa: N815
-    field_V_m: np.ndarray  # noqa: N815
+    conductivity_S_m: np.ndarray
+    field_V_m: np.ndarray
 
     @property
     def concentrations(self) -> tuple:
@@ -499,7 +499,7 @@ def surface_ph(conditions: CathodeConditions, t_s):
     return ph_from_c_h(_closure(conditions, excess)[0])
 
 
-def ph_crossing_time_s(conditions: CathodeConditions, target_pH, t_max_s=1000.0):  # noqa: N803
+def ph_crossing_time_s(conditions: CathodeConditions, target_pH, t_max_s=1000.0):
     """Time in s at which the surface pH first reaches ``target_pH`` (e.g. the IEP), by brentq.
 
     The surface pH rises monotonically with t. Returns 0.0 if the surface is already at or above

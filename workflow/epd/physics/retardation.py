@@ -34,7 +34,7 @@ def _bracket(h, wavelength_m):
     return g, dg
 
 
-def _raw(h, radius_eff_m, hamaker_J, wavelength_m):  # noqa: N803
+def _raw(h, radius_eff_m, hamaker_J, wavelength_m):
     g, dg = _bracket(h, wavelength_m)
     pre = hamaker_J * radius_eff_m / 6.0
     energy = -pre * g / h
@@ -42,7 +42,7 @@ def _raw(h, radius_eff_m, hamaker_J, wavelength_m):  # noqa: N803
     return energy, force
 
 
-def _held(h, radius_eff_m, hamaker_J, wavelength_m, h_min):  # noqa: N803
+def _held(h, radius_eff_m, hamaker_J, wavelength_m, h_min):
     h = np.asarray(h, dtype=float)
     if not np.all(np.asarray(h_min) > 0):
         raise ValueError("h_min must be > 0 m")
@@ -51,25 +51,25 @@ def _held(h, radius_eff_m, hamaker_J, wavelength_m, h_min):  # noqa: N803
     return np.where(h < h_min, e + f * (hc - h), e), f
 
 
-def retarded_vdw_energy(h, a1, a2, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,  # noqa: N803
+def retarded_vdw_energy(h, a1, a2, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,
                         h_min=H_MIN_DEFAULT):
     """Retarded van der Waals energy of two spheres (J), Gregory 1981; force held below h_min."""
     return _held(h, a1 * a2 / (a1 + a2), hamaker_J, wavelength_m, h_min)[0]
 
 
-def retarded_vdw_force(h, a1, a2, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,  # noqa: N803
+def retarded_vdw_force(h, a1, a2, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,
                        h_min=H_MIN_DEFAULT):
     """Retarded van der Waals force of two spheres (N, negative = attractive), -dV/dh; held below h_min."""
     return np.broadcast_to(_held(h, a1 * a2 / (a1 + a2), hamaker_J, wavelength_m, h_min)[1], np.shape(h)) * 1.0
 
 
-def retarded_vdw_energy_sphere_plate(h, a, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,  # noqa: N803
+def retarded_vdw_energy_sphere_plate(h, a, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,
                                      h_min=H_MIN_DEFAULT):
     """Retarded van der Waals energy sphere-plate (J): the sphere-sphere form with R = a."""
     return _held(h, a, hamaker_J, wavelength_m, h_min)[0]
 
 
-def retarded_vdw_force_sphere_plate(h, a, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,  # noqa: N803
+def retarded_vdw_force_sphere_plate(h, a, hamaker_J=ZRO2_HAMAKER, wavelength_m=WAVELENGTH_DEFAULT_M,
                                     h_min=H_MIN_DEFAULT):
     """Retarded van der Waals force sphere-plate (N), held below h_min."""
     return np.broadcast_to(_held(h, a, hamaker_J, wavelength_m, h_min)[1], np.shape(h)) * 1.0

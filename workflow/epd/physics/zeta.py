@@ -49,7 +49,7 @@ class ZetaCurve:
         object.__setattr__(self, "_interp", PchipInterpolator(ph, z, extrapolate=False))
 
     @classmethod
-    def from_csv(cls, path) -> "ZetaCurve":
+    def from_csv(cls, path) -> ZetaCurve:
         """Read a CSV with header ``pH,zeta_mV`` (lines starting with # are comments)."""
         path = Path(path)
         if not path.is_file():
@@ -66,7 +66,7 @@ class ZetaCurve:
         return cls(arr[:, 0], arr[:, 1] * 1e-3, source=str(path))
 
     @classmethod
-    def default(cls) -> "ZetaCurve":
+    def default(cls) -> ZetaCurve:
         """The paper's ZrO2 curve (potentials/zeta_ZrO2_paper_fig1.csv)."""
         return cls.from_csv(DEFAULT_ZETA_CSV)
 

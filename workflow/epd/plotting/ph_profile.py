@@ -14,8 +14,8 @@ from matplotlib.backends.backend_pdf import FigureCanvasPdf
 from matplotlib.figure import Figure
 
 from ..errors import InputError
-from .common import atomic_write
 from ..physics.electrochem import CathodeConditions, local_state, nernst_layer_thickness_m
+from .common import atomic_write
 
 FORMATS = {".png": FigureCanvasAgg, ".pdf": FigureCanvasPdf}
 DEFAULT_TIMES_S = (0.1, 0.5, 1.0, 2.0)
@@ -27,7 +27,7 @@ def plot_ph_profiles(
     x_max_m: float,
     path,
     points: int = 400,
-    reference_pH: float | None = None,  # noqa: N803
+    reference_pH: float | None = None,
     reference_label: str = "IEP",
 ) -> Path:
     """Draw pH(x) for each time in ``times_s`` (s) over 0..``x_max_m`` (m) and save to ``path``.

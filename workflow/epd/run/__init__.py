@@ -38,9 +38,9 @@ from pathlib import Path
 from ..contract import DECK_FILE, SCENE_FILE
 from ..errors import InputError
 from .driver import CHUNK_ATOM_STEPS, MAX_STEPS, RunResult, check_steps, chunk_ends
-from .session import execute
 from .folder import last_restart, restart_files, truncate_dump
 from .mpi import detect_launch, launched_under_mpi, mpirun_command, world_comm
+from .session import execute
 
 __all__ = [
     "CHUNK_ATOM_STEPS", "MAX_STEPS", "RunResult", "build_scene_deck", "check_steps", "chunk_ends",

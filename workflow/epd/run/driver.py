@@ -28,6 +28,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -92,7 +93,7 @@ class _StopFlag:
         self.signum = 0
         self._old: dict = {}
 
-    def __call__(self, signum, frame):  # noqa: ARG002
+    def __call__(self, signum, frame):
         if not self.signum:
             self.signum = int(signum)
 
@@ -124,7 +125,7 @@ class Driver:
         self.name = str(deck.scene.name)
         self.dt_s = float(deck.dt_s)
         self.run_id = ""
-        self.lmp = None
+        self.lmp: Any = None  # the lammps instance once started (untyped module)
         self.dispatcher: Dispatcher | None = None
         self.last_restart: tuple[int, Path] | None = None
         self.step = 0
@@ -235,7 +236,7 @@ class Driver:
             good, initial = self._gather(self._good), self._gather(self._initial)
             now = self._gather(self.local_state())
             box = self.box()
-        except Exception:  # noqa: BLE001 - diagnosis must not hide the failure
+        except Exception:
             good = initial = now = box = None
         return diagnose(dt_s=self.dt_s, limit_s=float(self.deck.dt_limit_s), good=good, initial=initial,
                         now=now, box=box, first_chunk=self._good_step == self.first_step, message=message)
@@ -261,7 +262,7 @@ class Driver:
         self.lmp.command("variable epd_callback index 1")  # arms the deck's guarded fix external (callback set below)
         try:
             self.lmp.commands_string(self.resolved(setup))
-        except Exception as exc:  # noqa: BLE001 - LAMMPS errors come as Exception
+        except Exception as exc:
             what = "resuming" if restart is not None else "setting up"
             raise SimulationError(
                 f"scene {self.name!r}: LAMMPS refused the deck while {what}: {lammps_message(exc)}"
@@ -290,7 +291,7 @@ class Driver:
     def lammps_run(self, n: int, post: str) -> None:
         try:
             self.lmp.command(f"run {n} post {post}")
-        except Exception as exc:  # noqa: BLE001 - LAMMPS errors come as Exception
+        except Exception as exc:
             step = int(self.lmp.extract_global("ntimestep"))
             msg = lammps_message(exc)
             if type(exc).__name__ == "MPIAbortException":
@@ -306,7 +307,7 @@ class Driver:
         path = self.folder / RESTART_DIR / restart_name(step, self.run_id)
         try:
             self.lmp.command(f"write_restart {lammps_path(path)}")
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             raise self.disk_error(step, f"writing {RESTART_DIR}/{path.name} failed: {lammps_message(exc)}") from None
         self.barrier()
         bad = None
@@ -389,13 +390,14 @@ class Driver:
                     framed = self.write_last_frame(end)
                     if rewound and not framed:
                         # leave the instance as the continuous run has it (post-handler state)
+                        assert self.dispatcher is not None  # rewinds happen only with a callback
                         self.dispatcher.dispatch(end, int(lmp.extract_global("nlocal")))
                     self.check(end)
                 self.remember_good(end)
                 if bar is not None:
                     bar.update(n)
                     bar.set_postfix_str(f"t = {end * self.dt_s:.4g} s", refresh=True)
-                if restart_due:
+                if restart_due and self.last_restart is not None:
                     self.save_json(steps=end, simulated_time_s=end * self.dt_s,
                                    last_restart=f"{RESTART_DIR}/{self.last_restart[1].name}")
                 if signum:

@@ -19,7 +19,7 @@ from pathlib import Path
 from ..contract import DUMP_FILE, LOG_FILE, RESTART_DIR, RUN_JSON, SCENE_FILE, restart_name
 from ..errors import InputError, RunInterrupted, SimulationError, UserError, one_line, short
 from . import record as rec
-from .driver import MAX_STEPS, RunResult, Driver, check_steps
+from .driver import MAX_STEPS, Driver, RunResult, check_steps
 from .folder import RunFolder, is_disk_full, sha256_file, truncate_dump
 from .mpi import world_comm
 
@@ -83,7 +83,7 @@ def _share(driver: Driver, fn):
     if driver.rank == 0:
         try:
             out = fn()
-        except Exception as exc:  # noqa: BLE001 - every rank must leave with the error
+        except Exception as exc:
             err = exc
     failed = driver.bcast(None if err is None else (isinstance(err, SimulationError), str(err)))
     if err is not None:
