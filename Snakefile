@@ -1,15 +1,17 @@
-# Runs shipped or user scenes and analyses them: results/runs/<scene>/, results/analysis/<scene>/.
-# Local:  .venv/bin/snakemake --cores 2
-# Config: config/config.yaml (scenes to run); override with --config scenes='["paper_stable"]'.
-# Sweeps into phase diagrams and the Slurm profile are the pipeline issue's; this is the base.
+# epd pipeline: single scenes and campaigns (sweeps into phase diagrams), locally or on Slurm.
+#   local:  .venv/bin/snakemake --profile workflow/profiles/local --configfile config/campaigns/tiny.yaml
+#   Slurm:  .venv/bin/snakemake --profile workflow/profiles/slurm --configfile config/campaigns/fig4a_cluster.yaml
+# Config: config/config.yaml (schema workflow/schemas/config.schema.yaml) plus campaign files.
 configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyze.smk"
+include: "workflow/rules/campaign.smk"
 
 
 rule all:
     input:
         expand("results/analysis/{scene}/analysis.json", scene=config["scenes"]),
+        expand("results/campaigns/{campaign}/phase_diagram.png", campaign=list(CAMPAIGNS)),

@@ -22,7 +22,7 @@ def test_pipeline_runs_and_analyses_a_scene(tmp_path):
     assert run["status"] == "completed" and run["scene_name"] == "two_particles"
     ana = json.loads((tmp_path / "results/analysis/two_particles/analysis.json").read_text())
     assert ana["final"]["time_s"] == pytest.approx(run["simulated_time_s"], rel=1e-3)
-    assert (tmp_path / "results/logs/simulate/two_particles.log").exists()
+    assert (tmp_path / "logs/simulate/two_particles.log").exists()
     # a second call has nothing to do
     res2 = subprocess.run(["timeout", "-k", "10", "120", *cmd[:-2], "-n", "all"], capture_output=True, text=True)
     assert res2.returncode == 0 and "Nothing to be done" in (res2.stdout + res2.stderr)

@@ -568,3 +568,88 @@ def scene_reference_markdown() -> str:
             lines += head + rows(f"effects.{name}.", cls.parameters)
             lines += [""]
     return "\n".join(lines).rstrip() + "\n"
+
+
+def _field_json_schema(f: Field) -> dict:
+    """The JSON Schema of one :class:`Field` (what :meth:`Field.check` accepts, as far as JSON Schema says it)."""
+
+    def rng(s: dict) -> dict:
+        if f.lo is not None:
+            s["exclusiveMinimum" if f.lo_open else "minimum"] = f.lo
+        if f.hi is not None:
+            s["maximum"] = f.hi
+        return s
+
+    k = f.kind
+    if k == "bool":
+        s = {"type": "boolean"}
+    elif k == "choice":
+        s = {"enum": list(f.choices)}
+    elif k == "name":
+        s = {"type": "string", "pattern": NAME_RE.pattern}
+    elif k == "text":
+        s = {"type": "string", "pattern": TEXT_RE.pattern}
+    elif k == "path_or_default":
+        s = {"type": "string", "minLength": 1}
+    elif k == "float_or_auto":
+        s = {"oneOf": [{"const": "auto"}, rng({"type": "number"})]}
+    elif k == "vector":
+        s = {"type": "array", "items": rng({"type": "number"}), "minItems": min(f.length), "maxItems": max(f.length)}
+    else:
+        s = rng({"type": "integer" if k == "int" else "number"})
+    if f.nullable:
+        s = {"oneOf": [{"type": "null"}, s]}
+    desc = f.doc + (f" [{f.unit}]" if f.unit else "")
+    out = {"description": desc, **s}
+    if f.default is not None:
+        out["default"] = f.default
+    return out
+
+
+def _object_json_schema(spec: dict[str, Field], extra: dict | None = None, required=()) -> dict:
+    props = {k: _field_json_schema(f) for k, f in spec.items()}
+    props.update(extra or {})
+    out = {"type": "object", "properties": props, "additionalProperties": False}
+    if required:
+        out["required"] = list(required)
+    return out
+
+
+def json_schema() -> dict:
+    """The scene schema as JSON Schema (draft 2020-12), generated from :data:`SCHEMA`.
+
+    For editors and for other schemas (the campaign config's axes name scene keys). It says what
+    JSON Schema can say: types, ranges, choices, unknown keys; the cross-key rules (fractions that
+    sum to 1, regions that fit the box, effect requirements) stay in :func:`scene_from_dict`.
+    The committed copy is ``epd/schema/scene.schema.json`` (kept in sync by tests/test_campaign.py).
+    """
+    from .effects import REGISTRY  # noqa: PLC0415 - effects import scene Fields
+
+    effect_items = [{"enum": list(REGISTRY)}]
+    for name, cls in REGISTRY.items():
+        effect_items.append({"type": "object", "properties": {name: _object_json_schema(cls.parameters)},
+                             "required": [name], "additionalProperties": False})
+    vec = {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 3}
+    props = {k: _field_json_schema(f) for k, f in TOP_LEVEL.items()}
+    for sec, spec in SCHEMA.items():
+        if sec == "particles":
+            props[sec] = _object_json_schema(spec, {
+                "size_classes": {"type": "array", "minItems": 1, "maxItems": MAX_SIZE_CLASSES,
+                                 "items": _object_json_schema(SIZE_CLASS, required=tuple(SIZE_CLASS))},
+                "positions_um": {"oneOf": [{"type": "null"}, {"type": "array", "items": vec}],
+                                 "description": "explicit initial positions [x, y(, z)] in um (single size only)"},
+            })
+        elif sec == "domain":
+            props[sec] = _object_json_schema(spec, {"suspension": _object_json_schema(SUSPENSION_REGION),
+                                                    "boundaries": _object_json_schema(BOUNDARIES)})
+        elif sec == "integrator":
+            style = _field_json_schema(spec["style"])
+            props[sec] = {"oneOf": [{k: v for k, v in style.items() if k != "default"},
+                                    _object_json_schema(spec)], "description": style["description"]}
+        else:
+            props[sec] = _object_json_schema(spec)
+    props["effects"] = {"type": "array", "items": {"oneOf": effect_items}, "default": list(DEFAULT_EFFECTS),
+                        "description": "effects to simulate: names or one-key mappings {name: {parameter: value}}"}
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": "epd-scene.schema.json",
+            "title": "epd scene", "type": "object", "properties": props, "required": ["name"],
+            "additionalProperties": False}

@@ -7,11 +7,13 @@ rule analyze:
         json="results/analysis/{scene}/analysis.json",
     params:
         folder="results/analysis/{scene}",
+        epd_version=EPD_VERSION,
     log:
-        "results/logs/analyze/{scene}.log",
+        "logs/analyze/{scene}.log",
+    benchmark:
+        "benchmarks/analyze/{scene}.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=30,
+        **job_resources("analyze"),
     shell:
         "{EPD} analyze {input.dump} --run-json {input.run_json} -o {params.folder} > {log} 2>&1"

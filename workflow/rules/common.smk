@@ -1,10 +1,86 @@
-# Helpers shared by the rules. The epd command of the environment that runs snakemake.
+# Helpers shared by the rules: config validation, the epd commands of this environment, campaigns.
 import os
 import sys
 
-EPD = os.path.join(os.path.dirname(sys.executable), "epd")
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+import epd
+from epd.campaign import load_campaign
+from epd.errors import InputError
+from epd.lammps_runtime import venv_lib_dir
+
+validate(config, schema="../schemas/config.schema.yaml")
+
+BIN = os.path.dirname(sys.executable)
+EPD = os.path.join(BIN, "epd")
+CAMPAIGN_PY = f"{sys.executable} -m epd.campaign"
+EPD_VERSION = epd.__version__
+# Multi-task runs outside Slurm: the venv's mpirun (Hydra) with the venv's libmpi on the library
+# path; the slurm profile replaces this `mpi` resource by srun (the executor plugin's MPI way).
+LOCAL_MPI = f"env LD_LIBRARY_PATH={venv_lib_dir()} {venv_lib_dir().parent / 'bin' / 'mpirun'}"
+
+wildcard_constraints:
+    campaign="[A-Za-z0-9_-]{1,40}",
+    point="p[0-9a-f]{12}",
+    seed="[0-9]+",
+    run="seed[0-9]+_np[0-9]+",
 
 
 def scene_arg(scene):
     """A shipped scene name, or the path of a scene file listed in config['scene_files']."""
     return config.get("scene_files", {}).get(scene, scene)
+
+
+def scene_inputs(wc):
+    """The scene file of a single scene as an input (a change reruns it); shipped scenes: their YAML."""
+    path = config.get("scene_files", {}).get(wc.scene)
+    if path is not None:
+        return [path]
+    shipped = os.path.join(os.path.dirname(epd.__file__), "scenes", f"{wc.scene}.yaml")
+    return [shipped] if os.path.exists(shipped) else []
+
+
+def job_resources(stage, campaign=None):
+    """runtime (min), mem_mb and the Slurm partition/account from the config (a campaign may override run)."""
+    res = dict(config.get("resources", {}).get(stage, {}))
+    if campaign is not None:
+        res.update(CAMPAIGNS[campaign].spec.get("resources", {}).get(stage, {}))
+    out = {"runtime": int(res.get("runtime_min", 60)), "mem_mb": int(res.get("mem_mb", 2000))}
+    slurm = config.get("slurm", {})
+    if slurm.get("partition"):
+        out["slurm_partition"] = slurm["partition"]
+    if slurm.get("account"):
+        out["slurm_account"] = slurm["account"]
+    return out
+
+
+def _load_campaigns():
+    out = {}
+    for name, spec in config.get("campaigns", {}).items():
+        try:
+            out[name] = load_campaign(name, spec, workdir=os.getcwd(), also=(workflow.basedir,))
+        except InputError as exc:
+            raise WorkflowError(f"config: {exc}") from None
+    return out
+
+
+CAMPAIGNS = _load_campaigns()
+
+
+def campaign_runs(campaign):
+    """The finished-run folders of a campaign (one per point and seed)."""
+    c = CAMPAIGNS[campaign]
+    return [f"results/campaigns/{campaign}/runs/{r.point.id}/{r.key}" for r in c.runs]
+
+
+def campaign_analyses(campaign):
+    c = CAMPAIGNS[campaign]
+    return [f"results/campaigns/{campaign}/analysis/{r.point.id}/{r.key}/analysis.json" for r in c.runs]
+
+
+def campaign_steps(wc):
+    steps = CAMPAIGNS[wc.campaign].spec.get("steps")
+    return f"--steps {int(steps)}" if steps else ""
+
+

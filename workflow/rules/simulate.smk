@@ -1,5 +1,7 @@
 rule simulate:
-    """Build the scene's deck and run it with LAMMPS (epd run)."""
+    """Build the scene's deck and run it with LAMMPS (epd run); the scene file is an input."""
+    input:
+        scene_inputs,
     output:
         run_json="results/runs/{scene}/run.json",
         dump="results/runs/{scene}/dump.lammpstrj",
@@ -7,11 +9,13 @@ rule simulate:
         scene=lambda wc: scene_arg(wc.scene),
         steps=lambda wc: f"--steps {config['steps']}" if config.get("steps") else "",
         folder="results/runs/{scene}",
+        epd_version=EPD_VERSION,
     log:
-        "results/logs/simulate/{scene}.log",
+        "logs/simulate/{scene}.log",
+    benchmark:
+        "benchmarks/simulate/{scene}.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=240,
+        **job_resources("run"),
     shell:
         "rm -rf {params.folder} && {EPD} run {params.scene} -o {params.folder} {params.steps} --no-progress > {log} 2>&1"

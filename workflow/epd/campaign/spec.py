@@ -1,0 +1,295 @@
+"""A campaign: a base scene swept over axes of scene keys, with replica seeds, into run points.
+
+A campaign is one mapping in the workflow config (``config["campaigns"][name]``; schema:
+``workflow/schemas/config.schema.yaml``)::
+
+    fig4a:
+      base_scene: paper_stable            # shipped scene name, or a YAML path (relative to the work dir)
+      set: {numerics.state_bins: 4}       # fixed overrides of scene keys (optional)
+      axes:                               # the diagram's axes, in order (x, then y): any scene keys
+        suspension.mg_mM: {start: 0.01, stop: 10, num: 7, scale: log}
+        domain.suspension.fraction: [0.1, 0.2, 0.3]
+      seeds: [1, 2]                       # replicas: numerics.seed of each run
+      preset: fast                        # optional: written as numerics.preset
+      tasks: 1                            # MPI tasks per run (optional; default 1)
+      mpi_points: [{suspension.mg_mM: 0.5}]   # points run on mpi_tasks tasks (optional)
+
+A point is one combination of axis values; its id is ``p`` + 12 hex digits of the SHA-256 of
+the canonical JSON of its scene (the base scene's YAML content with the overrides applied, without
+name, description and seed). Editing the base scene or an override changes every id (all points
+rerun); editing one axis value adds new ids for the new values only. Comments in the base scene
+change nothing.
+
+Each point scene is validated here (with the scene schema, :func:`epd.scene.scene_from_dict`)
+when the campaign is loaded, so a bad axis key or value fails before any job starts, with one
+line naming the campaign, the point and the key. ``numerics.preset`` is left to the run (it is
+validated when the point scene is written and run).
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..errors import InputError
+from ..scene import NAME_RE, SCENES_DIR, canonical_json, scene_from_dict
+
+#: keys a campaign never sets through axes/set: they are the campaign's own
+RESERVED_KEYS = ("name", "description", "numerics.seed", "numerics.preset")
+
+
+@dataclass(frozen=True)
+class Point:
+    """One point of a campaign: its id, axis values and the scene dict it runs (without seed)."""
+
+    id: str
+    axes: dict
+    scene: dict = field(repr=False)
+    tasks: int = 1
+
+    def run_scene(self, seed: int) -> dict:
+        """The scene of the run of this point with ``seed`` (numerics.seed set)."""
+        d = copy.deepcopy(self.scene)
+        d.setdefault("numerics", {})["seed"] = int(seed)
+        return d
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run: a point and a seed; ``key`` is its folder name below ``runs/<point id>/``."""
+
+    point: Point
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"seed{self.seed}_np{self.point.tasks}"
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A loaded campaign: its points (grid of the axes, x fastest... see :attr:`points`) and seeds."""
+
+    name: str
+    spec: dict = field(repr=False)
+    base_path: Path
+    points: tuple[Point, ...]
+    seeds: tuple[int, ...]
+
+    @property
+    def axes(self) -> list[str]:
+        return list(self.spec["axes"])
+
+    @property
+    def runs(self) -> list[Run]:
+        return [Run(p, s) for p in self.points for s in self.seeds]
+
+    def point(self, pid: str) -> Point:
+        for p in self.points:
+            if p.id == pid:
+                return p
+        raise KeyError(f"campaign {self.name!r} has no point {pid!r}")
+
+    def manifest(self) -> dict:
+        """What the aggregate table needs: axes, seeds and per point its axis values and tasks."""
+        return {"campaign": self.name, "axes": self.axes, "seeds": list(self.seeds),
+                "base_scene": str(self.base_path), "preset": self.spec.get("preset"),
+                "figure": self.spec.get("figure", {}),
+                "points": [{"id": p.id, "axes": p.axes, "tasks": p.tasks} for p in self.points]}
+
+
+def axis_values(key: str, spec) -> list:
+    """The values of one axis: a list, ``{values: [...]}`` or ``{start, stop, num, scale}``."""
+    if isinstance(spec, list):
+        vals = list(spec)
+    elif isinstance(spec, dict) and "values" in spec:
+        vals = list(spec["values"])
+    elif isinstance(spec, dict):
+        start, stop, num = float(spec["start"]), float(spec["stop"]), int(spec["num"])
+        if spec.get("scale", "linear") == "log":
+            if start <= 0 or stop <= 0:
+                raise InputError(f"axes.{key}", spec, "start and stop > 0 for scale: log")
+            vals = np.geomspace(start, stop, num)
+        else:
+            vals = np.linspace(start, stop, num)
+        # 6 significant digits: names and tables stay readable, hashes stable across platforms
+        vals = [float(f"{v:.6g}") for v in vals]
+    else:
+        raise InputError(f"axes.{key}", spec, "a list of values, {values: [...]} or {start, stop, num, scale}")
+    if not vals:
+        raise InputError(f"axes.{key}", spec, "at least one value")
+    if len(set(map(json.dumps, vals))) != len(vals):
+        raise InputError(f"axes.{key}", vals, "distinct values")
+    return vals
+
+
+def set_key(d: dict, dotted: str, value) -> None:
+    """Set ``a.b.c`` in the nested dict ``d`` (creating mappings); the scene's integrator shorthand is kept."""
+    parts = dotted.split(".")
+    cur = d
+    for i, p in enumerate(parts[:-1]):
+        nxt = cur.get(p)
+        if isinstance(nxt, str) and p == "integrator":  # `integrator: brownian` -> {style: brownian}
+            nxt = {"style": nxt}
+        if nxt is None:
+            nxt = {}
+        if not isinstance(nxt, dict):
+            raise InputError(".".join(parts[: i + 1]), nxt, "a mapping (the key path goes below it)")
+        cur[p] = nxt
+        cur = nxt
+    cur[parts[-1]] = copy.deepcopy(value)
+
+
+def point_id(scene: dict) -> str:
+    """``p`` + 12 hex digits of the SHA-256 of the canonical JSON of a point scene (name/description ignored)."""
+    body = {k: v for k, v in scene.items() if k not in ("name", "description")}
+    return "p" + hashlib.sha256(canonical_json(body).encode()).hexdigest()[:12]
+
+
+def resolve_base_scene(base: str, workdir: Path, also: tuple[Path, ...] = ()) -> Path:
+    """A shipped scene name or a path (relative to ``workdir``, else to a folder in ``also``) -> the YAML file."""
+    for d in (workdir, *also):
+        p = Path(base) if Path(base).is_absolute() else d / base
+        if p.is_file():
+            return p.resolve()
+    if NAME_RE.match(base) and (SCENES_DIR / f"{base}.yaml").is_file():
+        return SCENES_DIR / f"{base}.yaml"
+    raise InputError("base_scene", base, "a shipped scene name or an existing scene YAML file")
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise InputError("base_scene", str(path), f"valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise InputError("base_scene", str(path), "a scene mapping")
+    return data
+
+
+def _absolute_zeta(scene: dict, base_dir: Path) -> None:
+    # the point scene lives elsewhere: a zeta CSV relative to the base scene becomes absolute
+    part = scene.get("particles")
+    if isinstance(part, dict) and isinstance(part.get("zeta_csv"), str) and part["zeta_csv"] != "default":
+        p = Path(part["zeta_csv"])
+        if not p.is_absolute():
+            part["zeta_csv"] = str((base_dir / p).resolve())
+
+
+def _matches(point_axes: dict, where: dict) -> bool:
+    return all(k in point_axes and _same(point_axes[k], v) for k, v in where.items())
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
+        return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=0.0)
+    return a == b
+
+
+def load_campaign(name: str, spec: dict, workdir: str | Path = ".", validate_scenes: bool = True,
+                  also: tuple = ()) -> Campaign:
+    """Expand and check one campaign of the config. Raises :class:`InputError` naming the campaign.
+
+    ``base_scene`` paths are relative to ``workdir``, else to the folders in ``also`` (the Snakefile's).
+    """
+    try:
+        return _load(name, spec, Path(workdir), validate_scenes, tuple(Path(a) for a in also))
+    except InputError as exc:
+        raise InputError(f"campaign {name}: {exc.field}", exc.value, exc.allowed) from None
+
+
+def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tuple[Path, ...]) -> Campaign:
+    if not NAME_RE.match(name) or len(name) > 40:
+        raise InputError("name", name, "1-40 characters from [A-Za-z0-9_-]")
+    base_path = resolve_base_scene(spec["base_scene"], workdir, also)
+    base = _read_yaml(base_path)
+    _absolute_zeta(base, base_path.parent)
+    for key in list(spec.get("set", {})) + list(spec["axes"]):
+        if key in RESERVED_KEYS:
+            raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys)")
+    for key, value in spec.get("set", {}).items():
+        set_key(base, key, value)
+    keys = list(spec["axes"])
+    grids = [axis_values(k, spec["axes"][k]) for k in keys]
+    tasks = int(spec.get("tasks", 1))
+    mpi_tasks = int(spec.get("mpi_tasks", 2))
+    mpi_points = list(spec.get("mpi_points", []))
+    for w in mpi_points:
+        for k in w:
+            if k not in keys:
+                raise InputError(f"mpi_points.{k}", w[k], "a key of axes")
+    points, seen = [], {}
+    for combo in itertools.product(*grids):
+        axes = dict(zip(keys, combo, strict=True))
+        scene = copy.deepcopy(base)
+        for k, v in axes.items():
+            set_key(scene, k, v)
+        if spec.get("preset") is not None:
+            set_key(scene, "numerics.preset", spec["preset"])
+        pid = point_id(scene)
+        scene["name"] = f"{name}_{pid}"
+        scene["description"] = f"campaign {name} point " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else
+                                                                      f"{k}={v}" for k, v in axes.items())
+        scene["description"] = "".join(c for c in scene["description"] if c.isalnum() or c in " _.,;:()+/=%-")[:200]
+        if validate_scenes:
+            check = copy.deepcopy(scene)
+            check.get("numerics", {}).pop("preset", None)  # the preset key belongs to the run's epd
+            try:
+                scene_from_dict(check, base_dir=base_path.parent)
+            except InputError as exc:
+                where = ", ".join(f"{k}={v}" for k, v in axes.items())
+                raise InputError(f"point ({where}): {exc.field}", exc.value, exc.allowed) from None
+        if pid in seen:
+            raise InputError("axes", axes, f"points with distinct scenes (same scene as {seen[pid]})")
+        seen[pid] = axes
+        n = mpi_tasks if any(_matches(axes, w) for w in mpi_points) else tasks
+        points.append(Point(pid, axes, scene, n))
+    for w in mpi_points:
+        if not any(_matches(p.axes, w) for p in points):
+            raise InputError("mpi_points", w, "axis values of a point of the grid")
+    seeds = tuple(int(s) for s in spec["seeds"])
+    if len(set(seeds)) != len(seeds):
+        raise InputError("seeds", list(seeds), "distinct seeds")
+    return Campaign(name, spec, base_path, tuple(points), seeds)
+
+
+def write_point_scene(scene: dict, path: str | Path, base_dir: str | Path | None = None, comments=()) -> Path:
+    """Write a run's scene as YAML after validating it with the installed epd (preset included).
+
+    Raises :class:`InputError` (one line: key, value, allowed range) for what this epd cannot run.
+    """
+    scene_from_dict(scene, base_dir=base_dir)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    head = ["# written by epd.campaign; do not edit (edit the campaign or its base scene)", *comments]
+    tmp = path.with_suffix(".yaml.tmp")
+    tmp.write_text("\n".join(f"# {c}" if not c.startswith("#") else c for c in head) + "\n"
+                   + yaml.safe_dump(scene, sort_keys=False))
+    tmp.replace(path)
+    return path
+
+
+def write_scene_job(scene: dict, path, log, base_dir=None, comments=()) -> None:
+    """The campaign_scene rule: write the scene, or the one-line error into ``log`` and fail."""
+    try:
+        write_point_scene(scene, path, base_dir, comments)
+    except InputError as exc:
+        Path(log).write_text(f"epd campaign: scene {path}: {exc}\n")
+        raise SystemExit(f"epd campaign: scene {path}: {exc} (log {log})") from None
+    Path(log).write_text(f"wrote {path}\n")
+
+
+def write_json_job(data: dict, path, log) -> None:
+    """The campaign_manifest rule: write ``data`` as JSON."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=2) + "\n")
+    Path(log).write_text(f"wrote {path}\n")

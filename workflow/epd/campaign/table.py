@@ -1,0 +1,152 @@
+"""The campaign's aggregate table (one row per run) and the per-point summary of its replicas.
+
+Row columns: ``point``, the axis keys, ``seed``, ``mpi_ranks``, ``state`` (final frame, docs/analysis.md),
+``t_c_s`` (empty when not reached), ``packing_density``, ``psi6`` and ``deposit_count`` (final
+frame; empty when there is no deposit band), ``simulated_time_s``, ``wall_time_s`` (run.json) and
+``run`` (the run folder).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import shutil
+from collections import Counter
+from pathlib import Path
+
+from ..contract import RUN_JSON
+from ..errors import InputError
+
+STATES = ("stable", "flocculated", "coagulated")
+#: t_c classes of the paper's Fig. 4 (upper bounds in s); runs where t_c was not reached form a 4th
+TC_CLASSES = ((10.0, "t_c < 10 s"), (30.0, "t_c < 30 s"), (math.inf, "t_c > 30 s"))
+TC_NOT_REACHED = "t_c not reached"
+FIXED = ["seed", "mpi_ranks", "state", "t_c_s", "packing_density", "psi6", "deposit_count",
+         "simulated_time_s", "wall_time_s", "run"]
+
+
+def run_folder(root: Path, campaign: str, pid: str, key: str) -> Path:
+    """Where a finished run lives: ``<root>/results/campaigns/<c>/runs/<point>/<seed..._np..>``."""
+    return root / "results" / "campaigns" / campaign / "runs" / pid / key
+
+
+def analysis_file(root: Path, campaign: str, pid: str, key: str) -> Path:
+    return root / "results" / "campaigns" / campaign / "analysis" / pid / key / "analysis.json"
+
+
+def finish_run(partial: str | Path, final: str | Path) -> Path:
+    """Move a completed run folder into place (one rename), so its outputs appear only when it completed.
+
+    Refuses (InputError) a folder whose run.json does not say ``status: completed``.
+    """
+    partial, final = Path(partial), Path(final)
+    try:
+        status = json.loads((partial / RUN_JSON).read_text()).get("status")
+    except (OSError, ValueError):
+        status = None
+    if status != "completed":
+        raise InputError("run", str(partial), f"a run folder whose {RUN_JSON} says status: completed (it says {status})")
+    if final.exists():
+        shutil.rmtree(final)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    os.replace(partial, final)
+    return final
+
+
+def tc_class(t_c_s) -> str:
+    """The Fig. 4 fill class of a coagulation time (s), or :data:`TC_NOT_REACHED` for None."""
+    if t_c_s is None:
+        return TC_NOT_REACHED
+    for hi, label in TC_CLASSES:
+        if t_c_s < hi:
+            return label
+    return TC_CLASSES[-1][1]  # pragma: no cover
+
+
+def _num(v):
+    return None if v is None or (isinstance(v, float) and not math.isfinite(v)) else v
+
+
+def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
+    """One row per run of the manifest (epd.campaign.spec.Campaign.manifest), from run.json and analysis.json."""
+    root = Path(root)
+    out = []
+    for p in manifest["points"]:
+        for seed in manifest["seeds"]:
+            key = f"seed{seed}_np{p['tasks']}"
+            folder = run_folder(root, manifest["campaign"], p["id"], key)
+            run = json.loads((folder / RUN_JSON).read_text())
+            ana = json.loads(analysis_file(root, manifest["campaign"], p["id"], key).read_text())
+            final = ana.get("final") or {}
+            row = {"point": p["id"], **{k: p["axes"][k] for k in manifest["axes"]}, "seed": seed,
+                   "mpi_ranks": run.get("mpi_ranks"), "state": final.get("state"),
+                   "t_c_s": _num(ana.get("t_c_s")), "packing_density": _num(final.get("packing_density")),
+                   "psi6": _num(final.get("psi6")), "deposit_count": final.get("deposit_count"),
+                   "simulated_time_s": run.get("simulated_time_s"), "wall_time_s": run.get("wall_time_s"),
+                   "run": str(folder.relative_to(root))}
+            out.append(row)
+    return out
+
+
+def write_table(rows_: list[dict], axes: list[str], path: str | Path) -> Path:
+    """Write the rows as CSV (empty cells for None)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    cols = ["point", *axes, *FIXED]
+    tmp = path.with_suffix(".csv.tmp")
+    with tmp.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=cols)
+        w.writeheader()
+        for r in rows_:
+            w.writerow({k: "" if r.get(k) is None else r[k] for k in cols})
+    tmp.replace(path)
+    return path
+
+
+def read_table(path: str | Path, axes: list[str] | None = None) -> list[dict]:
+    """Read an aggregate table back (numbers as float/int, empty cells as None)."""
+    out = []
+    with Path(path).open(newline="") as fh:
+        for r in csv.DictReader(fh):
+            row = {}
+            for k, v in r.items():
+                if v == "":
+                    row[k] = None
+                elif k in ("point", "state", "run"):
+                    row[k] = v
+                elif k in ("seed", "mpi_ranks", "deposit_count"):
+                    row[k] = int(v)
+                else:
+                    try:
+                        row[k] = float(v)
+                    except ValueError:
+                        row[k] = v
+            out.append(row)
+    return out
+
+
+def summarise(rows_: list[dict], axes: list[str]) -> list[dict]:
+    """Per point: axis values, the majority state, its share, the median t_c of the replicas that reached it.
+
+    ``state_agreement`` = replicas in the majority state / replicas; ``t_c_s`` is None when fewer
+    than half the replicas reached t_c (the point's class is then "not reached").
+    """
+    by_point: dict[str, list[dict]] = {}
+    for r in rows_:
+        by_point.setdefault(r["point"], []).append(r)
+    out = []
+    for pid, rs in by_point.items():
+        states = Counter(r["state"] for r in rs)
+        # ties go to the more aggregated state (coagulated > flocculated > stable): the cautious reading
+        order = {s: i for i, s in enumerate(STATES)}
+        state = max(states, key=lambda s: (states[s], order.get(s, -1)))
+        tcs = sorted(r["t_c_s"] for r in rs if r["t_c_s"] is not None)
+        tc = None
+        if 2 * len(tcs) >= len(rs) and tcs:
+            m = len(tcs) // 2
+            tc = tcs[m] if len(tcs) % 2 else 0.5 * (tcs[m - 1] + tcs[m])
+        out.append({"point": pid, **{k: rs[0][k] for k in axes}, "replicas": len(rs), "state": state,
+                    "state_agreement": states[state] / len(rs), "t_c_s": tc, "t_c_class": tc_class(tc)})
+    return out
