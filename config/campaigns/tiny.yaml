@@ -12,3 +12,6 @@ campaigns:
     resources:
       run: {runtime_min: 10, mem_mb: 500}
     figure: {title: "tiny test campaign (2 ms runs)", xlog: true}
+    # one point runs as a 2-task MPI run (local: the venv's mpirun; Slurm: srun --mpi=pmi2)
+    mpi_points:
+      - {suspension.mg_mM: 0.02, domain.suspension.fraction: 0.3}

@@ -14,6 +14,8 @@ rule analyze:
         "benchmarks/analyze/{scene}.tsv"
     threads: 1
     resources:
-        **job_resources("analyze"),
+        runtime=runtime_min("analyze"),
+        mem_mb=mem_mb("analyze"),
+        **slurm_resources(),
     shell:
         "{EPD} analyze {input.dump} --run-json {input.run_json} -o {params.folder} > {log} 2>&1"

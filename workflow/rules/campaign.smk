@@ -22,7 +22,7 @@ rule campaign_scene:
         base_dir=lambda wc: str(CAMPAIGNS[wc.campaign].base_path.parent),
         comments=lambda wc: [f"campaign {wc.campaign}, point {wc.point}, seed {wc.seed}",
                              f"base scene {CAMPAIGNS[wc.campaign].base_path}"]
-        + [f"axis {k} = {v}" for k, v in CAMPAIGNS[wc.campaign].point(wc.point).axes.items()],
+        + [f"axis {k} = {v}" for k, v in sorted(CAMPAIGNS[wc.campaign].point(wc.point).axes.items())],
     log:
         "logs/campaigns/{campaign}/scene/{point}_seed{seed}.log",
     run:
@@ -46,7 +46,9 @@ rule campaign_run:
         "benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np1.tsv"
     threads: 1
     resources:
-        **job_resources("run"),
+        runtime=runtime_min("run"),
+        mem_mb=mem_mb("run"),
+        **slurm_resources(),
     shell:
         "rm -rf {output.run}.partial && "
         "( {EPD} run {input.scene} -o {output.run}.partial {params.steps} --no-progress > {log} 2>&1 "
@@ -72,7 +74,9 @@ rule campaign_run_mpi:
         "benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.tsv"
     threads: 1
     resources:
-        **job_resources("run"),
+        runtime=runtime_min("run"),
+        mem_mb=mem_mb("run"),
+        **slurm_resources(),
         tasks=lambda wc: int(wc.np),
         mpi=LOCAL_MPI,
     shell:
@@ -98,7 +102,9 @@ rule campaign_analyze:
         "benchmarks/campaigns/{campaign}/analyze/{point}_{run}.tsv"
     threads: 1
     resources:
-        **job_resources("analyze"),
+        runtime=runtime_min("analyze"),
+        mem_mb=mem_mb("analyze"),
+        **slurm_resources(),
     shell:
         "{EPD} analyze {input.run}/dump.lammpstrj --run-json {input.run}/run.json -o {params.folder} > {log} 2>&1"
 

@@ -41,13 +41,26 @@ def scene_inputs(wc):
     return [shipped] if os.path.exists(shipped) else []
 
 
-def job_resources(stage, campaign=None):
-    """runtime (min), mem_mb and the Slurm partition/account from the config (a campaign may override run)."""
-    res = dict(config.get("resources", {}).get(stage, {}))
+def _job(stage, campaign=None):
+    res = {"runtime_min": 60, "mem_mb": 2000, **config.get("resources", {}).get(stage, {})}
     if campaign is not None:
         res.update(CAMPAIGNS[campaign].spec.get("resources", {}).get(stage, {}))
-    out = {"runtime": int(res.get("runtime_min", 60)), "mem_mb": int(res.get("mem_mb", 2000))}
+    return res
+
+
+def runtime_min(stage):
+    """Wall-time limit (min) of a job of ``stage`` from the config; a campaign's own resources win."""
+    return lambda wc: int(_job(stage, getattr(wc, "campaign", None))["runtime_min"])
+
+
+def mem_mb(stage):
+    return lambda wc: int(_job(stage, getattr(wc, "campaign", None))["mem_mb"])
+
+
+def slurm_resources():
+    """slurm_partition / slurm_account from the config, only when set (null: the cluster's default)."""
     slurm = config.get("slurm", {})
+    out = {}
     if slurm.get("partition"):
         out["slurm_partition"] = slurm["partition"]
     if slurm.get("account"):

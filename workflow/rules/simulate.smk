@@ -16,6 +16,8 @@ rule simulate:
         "benchmarks/simulate/{scene}.tsv"
     threads: 1
     resources:
-        **job_resources("run"),
+        runtime=runtime_min("run"),
+        mem_mb=mem_mb("run"),
+        **slurm_resources(),
     shell:
         "rm -rf {params.folder} && {EPD} run {params.scene} -o {params.folder} {params.steps} --no-progress > {log} 2>&1"

@@ -236,8 +236,9 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
             set_key(scene, "numerics.preset", spec["preset"])
         pid = point_id(scene)
         scene["name"] = f"{name}_{pid}"
+        # sorted keys: the order of the axes (which is x, which is y) reruns nothing
         scene["description"] = f"campaign {name} point " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else
-                                                                      f"{k}={v}" for k, v in axes.items())
+                                                                      f"{k}={v}" for k, v in sorted(axes.items()))
         scene["description"] = "".join(c for c in scene["description"] if c.isalnum() or c in " _.,;:()+/=%-")[:200]
         if validate_scenes:
             check = copy.deepcopy(scene)
@@ -245,7 +246,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
             try:
                 scene_from_dict(check, base_dir=base_path.parent)
             except InputError as exc:
-                where = ", ".join(f"{k}={v}" for k, v in axes.items())
+                where = ", ".join(f"{k}={v}" for k, v in sorted(axes.items()))
                 raise InputError(f"point ({where}): {exc.field}", exc.value, exc.allowed) from None
         if pid in seen:
             raise InputError("axes", axes, f"points with distinct scenes (same scene as {seen[pid]})")

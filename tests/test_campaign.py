@@ -1,0 +1,174 @@
+"""Campaign specs: axes into points with content-hashed ids, validation, the table and its summary, schemas."""
+
+import json
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+from snakemake.utils import validate
+
+from epd import scene as scene_mod
+from epd.campaign import axis_values, finish_run, load_campaign, point_id, summarise, tc_class
+from epd.campaign.spec import write_point_scene
+from epd.campaign.table import read_table, write_table
+from epd.errors import InputError
+
+REPO = Path(__file__).resolve().parents[1]
+SCENE_SCHEMA_FILE = REPO / "workflow" / "epd" / "schema" / "scene.schema.json"
+CONFIG_SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
+
+
+def tiny_spec(**kw):
+    spec = {"base_scene": str(REPO / "config" / "scenes" / "tiny.yaml"),
+            "axes": {"suspension.mg_mM": [0.02, 3.5], "domain.suspension.fraction": [0.2, 0.3]},
+            "seeds": [1, 2]}
+    spec.update(kw)
+    return spec
+
+
+def test_scene_json_schema_is_committed_and_accepts_the_shipped_scenes():
+    js = scene_mod.json_schema()
+    jsonschema.Draft202012Validator.check_schema(js)
+    assert json.loads(SCENE_SCHEMA_FILE.read_text()) == js, (
+        "regenerate: python -c 'import json,epd.scene as s; print(json.dumps(s.json_schema(), indent=2))' "
+        "> workflow/epd/schema/scene.schema.json")
+    for name in scene_mod.shipped_scenes():
+        jsonschema.validate(yaml.safe_load((scene_mod.SCENES_DIR / f"{name}.yaml").read_text()), js)
+    # what the code refuses, the JSON schema refuses too (unknown key, out of range, wrong choice)
+    for bad in ({"name": "x", "particles": {"colour": 1}}, {"name": "x", "particles": {"count": 0}},
+                {"name": "x", "integrator": "verlet"}, {"name": "x", "effects": ["magic"]}, {"particles": {}}):
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate(bad, js)
+        with pytest.raises(InputError):
+            scene_mod.scene_from_dict(bad)
+
+
+def test_axis_values_lists_and_ranges():
+    assert axis_values("a", [1, 2]) == [1, 2]
+    assert axis_values("a", {"values": [0.5]}) == [0.5]
+    assert axis_values("a", {"start": 0.1, "stop": 0.4, "num": 4}) == [0.1, 0.2, 0.3, 0.4]
+    assert axis_values("a", {"start": 0.01, "stop": 10, "num": 4, "scale": "log"}) == [0.01, 0.1, 1.0, 10.0]
+    with pytest.raises(InputError, match="distinct"):
+        axis_values("a", [1, 1])
+    with pytest.raises(InputError, match="start and stop > 0"):
+        axis_values("a", {"start": 0, "stop": 1, "num": 3, "scale": "log"})
+
+
+def test_points_grid_ids_and_seeds():
+    c = load_campaign("tiny", tiny_spec())
+    assert len(c.points) == 4 and len(c.runs) == 8
+    assert [p.axes for p in c.points] == [
+        {"suspension.mg_mM": 0.02, "domain.suspension.fraction": 0.2},
+        {"suspension.mg_mM": 0.02, "domain.suspension.fraction": 0.3},
+        {"suspension.mg_mM": 3.5, "domain.suspension.fraction": 0.2},
+        {"suspension.mg_mM": 3.5, "domain.suspension.fraction": 0.3}]
+    p = c.points[3]
+    assert p.scene["suspension"]["mg_mM"] == 3.5 and p.scene["domain"]["suspension"]["fraction"] == 0.3
+    assert p.run_scene(2)["numerics"]["seed"] == 2 and "seed" not in p.scene.get("numerics", {})
+    assert p.id == point_id(p.scene) and len(p.id) == 13
+    assert "numerics.preset" not in json.dumps(p.scene) and "preset" not in p.scene["numerics"]
+    # ids depend on content only: the same campaign under another name keeps them
+    assert [q.id for q in load_campaign("other", tiny_spec()).points] == [q.id for q in c.points]
+    # one axis value changed: only the points with it get new ids
+    c2 = load_campaign("tiny", tiny_spec(axes={"suspension.mg_mM": [0.02, 3.5],
+                                               "domain.suspension.fraction": [0.2, 0.25]}))
+    old, new = {q.id for q in c.points}, {q.id for q in c2.points}
+    assert len(old & new) == 2 and all(q.axes["domain.suspension.fraction"] == 0.2 for q in c2.points if q.id in old)
+    # a fixed override changes every id
+    c3 = load_campaign("tiny", tiny_spec(set={"numerics.state_bins": 3}))
+    assert not ({q.id for q in c3.points} & old)
+
+
+def test_preset_is_written_only_when_given(tmp_path):
+    c = load_campaign("tiny", tiny_spec(preset="fast"))
+    assert all(p.scene["numerics"]["preset"] == "fast" for p in c.points)
+    assert not ({p.id for p in c.points} & {p.id for p in load_campaign("tiny", tiny_spec()).points})
+
+
+def test_mpi_points_get_their_tasks():
+    c = load_campaign("tiny", tiny_spec(mpi_points=[{"suspension.mg_mM": 0.02, "domain.suspension.fraction": 0.3}]))
+    assert [p.tasks for p in c.points] == [1, 2, 1, 1]
+    assert {r.key for r in c.runs if r.point.tasks == 2} == {"seed1_np2", "seed2_np2"}
+    with pytest.raises(InputError, match="mpi_points"):
+        load_campaign("tiny", tiny_spec(mpi_points=[{"suspension.mg_mM": 7.0}]))
+
+
+@pytest.mark.parametrize("spec, match", [
+    ({"axes": {"suspension.mg_mM": [-1.0]}}, r"campaign tiny: point \(suspension.mg_mM=-1.0\): suspension.mg_mM"),
+    ({"axes": {"suspension.colour": [1]}}, r"suspension.colour.*unknown key"),
+    ({"axes": {"numerics.seed": [1, 2]}}, r"seeds and preset have their own keys"),
+    ({"base_scene": "no_such_scene"}, r"base_scene"),
+    ({"seeds": [3, 3]}, r"distinct seeds"),
+])
+def test_bad_campaigns_fail_with_one_line_naming_the_key(spec, match):
+    with pytest.raises(InputError, match=match) as err:
+        load_campaign("tiny", tiny_spec(**spec))
+    assert "\n" not in str(err.value)
+
+
+def test_point_scene_is_validated_and_loadable(tmp_path):
+    c = load_campaign("tiny", tiny_spec())
+    p = c.points[0]
+    path = write_point_scene(p.run_scene(7), tmp_path / "s.yaml", c.base_path.parent, ["axis x = 1"])
+    s = scene_mod.load_scene(path)
+    assert s.data["numerics"]["seed"] == 7 and s.name == f"tiny_{p.id}"
+    bad = p.run_scene(7)
+    bad["numerics"]["preset"] = "no-such-preset"
+    with pytest.raises(InputError, match="numerics.preset"):
+        write_point_scene(bad, tmp_path / "b.yaml")
+    assert not (tmp_path / "b.yaml").exists()
+
+
+def test_finish_run_moves_only_completed_runs(tmp_path):
+    part = tmp_path / "r.partial"
+    part.mkdir()
+    (part / "run.json").write_text(json.dumps({"status": "failed"}))
+    with pytest.raises(InputError, match="status: completed"):
+        finish_run(part, tmp_path / "r")
+    assert not (tmp_path / "r").exists()
+    (part / "run.json").write_text(json.dumps({"status": "completed"}))
+    finish_run(part, tmp_path / "r")
+    assert (tmp_path / "r" / "run.json").exists() and not part.exists()
+
+
+def test_tc_classes_and_replica_summary(tmp_path):
+    assert [tc_class(t) for t in (0.5, 9.99, 10.0, 29.0, 31.0, None)] == [
+        "t_c < 10 s", "t_c < 10 s", "t_c < 30 s", "t_c < 30 s", "t_c > 30 s", "t_c not reached"]
+    axes = ["suspension.mg_mM"]
+
+    def row(pid, x, seed, state, tc):
+        return {"point": pid, "suspension.mg_mM": x, "seed": seed, "mpi_ranks": 1, "state": state, "t_c_s": tc,
+                "packing_density": None, "psi6": None, "deposit_count": 0, "simulated_time_s": 2.0,
+                "wall_time_s": 1.0, "run": "r"}
+
+    rows = [row("pa", 0.1, 1, "stable", None), row("pa", 0.1, 2, "stable", None), row("pa", 0.1, 3, "flocculated", 40.0),
+            row("pb", 3.0, 1, "coagulated", 0.02), row("pb", 3.0, 2, "coagulated", 0.04),
+            row("pc", 1.0, 1, "stable", None), row("pc", 1.0, 2, "coagulated", 12.0)]
+    path = write_table(rows, axes, tmp_path / "t.csv")
+    back = read_table(path)
+    assert back == rows
+    s = {p["point"]: p for p in summarise(back, axes)}
+    assert s["pa"]["state"] == "stable" and s["pa"]["state_agreement"] == pytest.approx(2 / 3)
+    assert s["pa"]["t_c_s"] is None and s["pa"]["t_c_class"] == "t_c not reached"  # 1 of 3 reached
+    assert s["pb"]["t_c_s"] == pytest.approx(0.03) and s["pb"]["t_c_class"] == "t_c < 10 s"
+    assert s["pc"]["state"] == "coagulated" and s["pc"]["t_c_class"] == "t_c < 30 s"  # tie: the cautious state
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "config" / "campaigns").glob("*.yaml")), ids=lambda p: p.stem)
+def test_shipped_campaign_configs_validate_and_expand(path):
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    extra = yaml.safe_load(path.read_text())
+    config.update({k: v for k, v in extra.items() if k != "campaigns"})
+    config["campaigns"] = extra["campaigns"]
+    validate(config, schema=str(CONFIG_SCHEMA))
+    for name, spec in config["campaigns"].items():
+        c = load_campaign(name, spec, workdir=REPO)
+        assert len(c.runs) == len(c.points) * len(spec["seeds"]) >= 1
+
+
+def test_config_schema_refuses_unknown_campaign_keys():
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    config["campaigns"] = {"x": {**tiny_spec(), "axis": {}}}
+    with pytest.raises(Exception, match="axis"):
+        validate(config, schema=str(CONFIG_SCHEMA))
