@@ -28,23 +28,30 @@ def test_pipeline_runs_and_analyses_a_scene(tmp_path):
     assert res2.returncode == 0 and "Nothing to be done" in (res2.stdout + res2.stderr)
 
 
-@pytest.mark.parametrize("campaign", sorted(p.stem for p in (REPO / "config" / "campaigns").glob("fig4*.yaml")))
-def test_paper_campaigns_dry_run(campaign, tmp_path):
-    """`snakemake -n` of each paper campaign (Fig. 4a-c, machine and cluster resolution) plans every run."""
+def test_paper_campaigns_dry_run(tmp_path):
+    """`snakemake -n` of the paper campaigns (Fig. 4a-c, machine and cluster resolution) plans every run.
+
+    All six in one call (campaign files merge into one config), so a bad one fails with its name.
+    """
+    import re
+
     import yaml
 
     from epd.campaign import load_campaign
 
-    cfg = REPO / "config" / "campaigns" / f"{campaign}.yaml"
+    cfgs = sorted((REPO / "config" / "campaigns").glob("fig4*.yaml"))
+    assert [c.stem for c in cfgs] == ["fig4a_cluster", "fig4a_local", "fig4b_cluster", "fig4b_local",
+                                      "fig4c_cluster", "fig4c_local"]
     cmd = [str(SNAKEMAKE), "--snakefile", str(REPO / "Snakefile"), "--directory", str(tmp_path),
-           "--profile", str(REPO / "workflow" / "profiles" / "local"), "--configfile", str(cfg), "-n", "--quiet", "rules"]
-    res = subprocess.run(["timeout", "-k", "10", "120", *cmd], capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr[-3000:]
-    (name, spec), = yaml.safe_load(cfg.read_text())["campaigns"].items()
-    n_runs = len(load_campaign(name, spec, workdir=REPO).runs)
+           "--profile", str(REPO / "workflow" / "profiles" / "local"), "--configfile", *map(str, cfgs),
+           "-n", "--quiet", "rules"]
+    res = subprocess.run(["timeout", "-k", "10", "240", *cmd], capture_output=True, text=True)
     out = res.stdout + res.stderr
-    import re
-
-    planned = re.search(r"^campaign_run\s+(\d+)$", out, re.M)
-    assert planned and int(planned.group(1)) == n_runs >= 8, out[-2000:]
-    assert "campaign_figure" in out and "campaign_table" in out
+    assert res.returncode == 0, out[-3000:]
+    n_runs = 0
+    for cfg in cfgs:
+        for name, spec in yaml.safe_load(cfg.read_text())["campaigns"].items():
+            n_runs += len(load_campaign(name, spec, workdir=REPO).runs)
+    planned = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(campaign_\w+)\s+(\d+)$", out, re.M)}
+    assert planned["campaign_run"] == planned["campaign_analyze"] == n_runs == 3 * 8 + 135 + 135 + 150
+    assert planned["campaign_table"] == planned["campaign_figure"] == 6
