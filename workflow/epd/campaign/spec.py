@@ -76,7 +76,7 @@ class Run:
 
 @dataclass(frozen=True)
 class Campaign:
-    """A loaded campaign: its points (grid of the axes, x fastest... see :attr:`points`) and seeds."""
+    """A loaded campaign: its points (the grid of the axes, the last axis varying fastest) and seeds."""
 
     name: str
     spec: dict = field(repr=False)
