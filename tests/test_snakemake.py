@@ -26,6 +26,22 @@ def test_pipeline_runs_and_analyses_a_scene(tmp_path):
     # a second call has nothing to do
     res2 = subprocess.run(["timeout", "-k", "10", "120", *cmd[:-2], "-n", "all"], capture_output=True, text=True)
     assert res2.returncode == 0 and "Nothing to be done" in (res2.stdout + res2.stderr)
+    assert (tmp_path / "benchmarks/simulate/two_particles.tsv").read_text().startswith("s\th:m:s")
+
+
+def test_editing_a_listed_scene_file_reruns_it(tmp_path):
+    """A scene in scene_files is an input of its run: an edit reruns it (it used to say "Nothing to be done")."""
+    scene = tmp_path / "mine.yaml"
+    scene.write_text((REPO / "workflow/epd/scenes/two_particles.yaml").read_text().replace("name: two_particles",
+                                                                                           "name: mine"))
+    cmd = [str(SNAKEMAKE), "--snakefile", str(REPO / "Snakefile"), "--directory", str(tmp_path),
+           "--config", "scenes=[\"mine\"]", f"scene_files={{\"mine\": \"{scene}\"}}", "--cores", "1", "--quiet"]
+    res = subprocess.run(["timeout", "-k", "10", "300", *cmd], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-3000:]
+    scene.write_text(scene.read_text().replace("duration_s: 0.001", "duration_s: 0.0005"))
+    res = subprocess.run(["timeout", "-k", "10", "120", *cmd[:-1], "-n"], capture_output=True, text=True)
+    out = res.stdout + res.stderr
+    assert res.returncode == 0 and "rule simulate:" in out and "Nothing to be done" not in out, out[-2000:]
 
 
 def test_paper_campaigns_dry_run(tmp_path):

@@ -10,6 +10,27 @@ from epd.campaign import load_campaign
 from epd.errors import InputError
 from epd.lammps_runtime import venv_lib_dir
 
+
+
+def _merged_config(cli):
+    """Repository defaults <- working-directory config/config.yaml <- --configfile/--config (``cli``)."""
+    import yaml
+    from snakemake.utils import update_config
+
+    base_file = os.path.join(workflow.basedir, "config", "config.yaml")
+    with open(base_file) as fh:
+        merged = yaml.safe_load(fh)
+    local = os.path.abspath(os.path.join("config", "config.yaml"))
+    if os.path.isfile(local) and local != os.path.abspath(base_file):
+        with open(local) as fh:
+            update_config(merged, yaml.safe_load(fh) or {})
+    update_config(merged, cli)
+    return merged
+
+
+_merged = _merged_config(config)
+config.clear()
+config.update(_merged)
 validate(config, schema="../schemas/config.schema.yaml")
 
 BIN = os.path.dirname(sys.executable)
