@@ -172,3 +172,17 @@ def test_config_schema_refuses_unknown_campaign_keys():
     config["campaigns"] = {"x": {**tiny_spec(), "axis": {}}}
     with pytest.raises(Exception, match="axis"):
         validate(config, schema=str(CONFIG_SCHEMA))
+
+
+def test_phase_diagram_draws_every_state_from_rows(tmp_path):
+    from epd.plotting.phase_diagram import plot_phase_diagram
+
+    axes = ["suspension.mg_mM", "domain.suspension.fraction"]
+    rows = [{"point": f"p{i}", "suspension.mg_mM": x, "domain.suspension.fraction": y, "seed": 1, "state": st,
+             "t_c_s": tc} for i, (x, y, st, tc) in enumerate([(0.02, 0.2, "stable", None), (0.1, 0.2, "flocculated", 20.0),
+                                                             (3.5, 0.2, "coagulated", 0.02), (0.5, 0.4, "undetermined", None)])]
+    pts = plot_phase_diagram(rows, axes, tmp_path / "d.png", title="t")
+    assert [p["t_c_class"] for p in pts] == ["t_c not reached", "t_c < 30 s", "t_c < 10 s", "t_c not reached"]
+    assert (tmp_path / "d.png").read_bytes()[:4] == b"\x89PNG"
+    with pytest.raises(InputError, match="output"):
+        plot_phase_diagram(rows, axes, tmp_path / "d.svg")

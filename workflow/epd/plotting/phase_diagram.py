@@ -1,7 +1,7 @@
 """Phase diagram of a campaign in the style of the paper's Fig. 4 (state and coagulation time over two axes).
 
 Symbol = the suspension state of the point (majority of its replicas; stable o, flocculated ^,
-coagulated s, as :data:`epd.plotting.common.STATE_MARKERS`), fill colour = the t_c class of the
+coagulated s, undetermined x, as :data:`epd.plotting.common.STATE_MARKERS`), fill colour = the t_c class of the
 median t_c of the replicas (< 10 s, < 30 s, > 30 s; hollow when t_c was not reached within the
 run). A point whose replicas disagree on the state gets a dashed edge and the share of the
 majority written beside it (e.g. ``2/3``). Input: the aggregate table (epd.campaign.table).
@@ -43,8 +43,12 @@ def plot_phase_diagram(rows, axes: list[str], path, title: str | None = None, xl
         y = p[ykey] if ykey else 0.0
         color = TC_COLORS[p["t_c_class"]]
         agree = p["state_agreement"] >= 1.0
-        ax.scatter([x], [y], s=110, marker=STATE_MARKERS.get(p["state"], "x"),
-                   facecolors=color, edgecolors="k", linewidths=1.2, linestyle="-" if agree else "--", zorder=3)
+        marker = STATE_MARKERS.get(p["state"], "x")
+        if marker == "x":  # undetermined (fewer than 5 particles left in the suspension): a line marker
+            ax.scatter([x], [y], s=90, marker=marker, color="k", linewidths=1.5, zorder=3)
+        else:
+            ax.scatter([x], [y], s=110, marker=marker, facecolors=color, edgecolors="k", linewidths=1.2,
+                       linestyle="-" if agree else "--", zorder=3)
         if not agree:
             n = round(p["state_agreement"] * p["replicas"])
             ax.annotate(f"{n}/{p['replicas']}", (x, y), xytext=(7, 5), textcoords="offset points", fontsize=7)
@@ -66,6 +70,8 @@ def plot_phase_diagram(rows, axes: list[str], path, title: str | None = None, xl
     ax.margins(0.08)
     ax.grid(True, alpha=0.3, zorder=0)
     shapes = [Line2D([], [], ls="", marker=STATE_MARKERS[s], mfc="none", mec="k", ms=9, label=s) for s in STATES]
+    if any(p["state"] not in STATES for p in pts):
+        shapes.append(Line2D([], [], ls="", marker="x", color="k", ms=8, label="undetermined\n(< 5 left in suspension)"))
     fills = [Line2D([], [], ls="", marker="o", mfc=c, mec="k", ms=9, label=lab) for lab, c in TC_COLORS.items()]
     leg = ax.legend(handles=shapes, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, title="state",
                     title_fontsize=8, frameon=False)
@@ -75,7 +81,7 @@ def plot_phase_diagram(rows, axes: list[str], path, title: str | None = None, xl
     n_runs = len(rows)
     reps = sorted({p["replicas"] for p in pts})
     ax.set_title((title + "\n" if title else "") + f"{len(pts)} points, {n_runs} runs "
-                 f"({'/'.join(map(str, reps))} replicas each)", fontsize=9)
+                 f"({'/'.join(map(str, reps))} replica{'s' if reps != [1] else ''} each)", fontsize=9)
     fig.subplots_adjust(right=0.72)
     save(fig, path)
     return pts
