@@ -72,12 +72,14 @@ rule campaign_run_mpi:
         "logs/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.log",
     benchmark:
         "benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.tsv"
-    threads: 1
+    # locally the n ranks occupy n cores; under Slurm the job gets n tasks of one CPU each
+    threads: lambda wc: int(wc.np)
     resources:
         runtime=runtime_min("run"),
         mem_mb=mem_mb("run"),
         **slurm_resources(),
         tasks=lambda wc: int(wc.np),
+        cpus_per_task=1,
         mpi=LOCAL_MPI,
     shell:
         "rm -rf {output.run}.partial && "
