@@ -25,7 +25,7 @@ changed, gathers their ``(tag, type, q)`` over all ranks (one ``allgather`` of t
 three ``Allgatherv`` under MPI, nothing in serial) and writes the new values into every ghost with
 one of those tags (a ``searchsorted`` on the sorted changed tags). A change therefore takes effect
 for every pair from the very next force computation. The cost is O(nlocal + nghost) numpy work per
-callback when nothing changed and one small collective under MPI; ``tests/benchmarks/bench_run.py``
+callback when nothing changed and one small collective under MPI; ``benchmarks/bench_run.py``
 measures it. ``fix property/atom`` values are not copied to ghosts (no pair style reads them; a
 deck that needs ghost values of them would add it here).
 

@@ -6,19 +6,17 @@ handler that re-types 1 % of the particles each call, with the update on and off
 cost is (wall time with callback - without) / calls, and the dispatcher's own split
 (handler, ghost update).
 
-    .venv/bin/python tests/benchmarks/bench_run.py [N_PARTICLES] [STEPS]
+    .venv/bin/python benchmarks/bench_run.py [--tiny] [--out DIR] [--particles N] [--steps S]
 """
 
 from __future__ import annotations
 
-import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
+import _common as C  # noqa: E402  (puts tests/ on sys.path)
 from test_run import mini_deck  # noqa: E402
 
 from epd.run import run_deck  # noqa: E402
@@ -47,9 +45,12 @@ def _retype(fraction):
     return handler
 
 
-def main(argv):
-    n = int(argv[0]) if argv else 2000
-    steps = int(argv[1]) if len(argv) > 1 else 4000
+def main(argv=None):
+    ap = C.parser(__doc__)
+    ap.add_argument("--particles", type=int, default=2000)
+    ap.add_argument("--steps", type=int, default=4000)
+    args = ap.parse_args(argv)
+    n, steps = (50, 200) if args.tiny else (args.particles, args.steps)
     cases = [("no callback", None, [], True)]
     cases += [(f"callback every {k}", k, [_noop], True) for k in (1, 10, 100, 1000)]
     cases += [("retype 1 %, every 10, ghost update on", 10, [_retype(0.01)], True),
@@ -69,6 +70,19 @@ def main(argv):
                     best = res
             rows.append((label, best))
     base = rows[0][1].wall_time_s
+    out_rows = []
+    for label, r in rows:
+        cb = r.callback or {}
+        calls = cb.get("calls", 0)
+        out_rows.append({"case": label, "atom_steps_per_s": r.atom_steps_per_s, "calls": calls,
+                         "us_per_call": (r.wall_time_s - base) / calls * 1e6 if calls else "",
+                         "handler_us": cb["handler_s"] / calls * 1e6 if calls else "",
+                         "ghost_us": cb["ghost_s"] / calls * 1e6 if calls else ""})
+    C.write_csv(args.out, "run", out_rows)
+    fig, ax, path = C.figure(args.out, "run")
+    ax.barh([r["case"] for r in out_rows], [r["atom_steps_per_s"] for r in out_rows])
+    ax.set(xlabel="atom-steps / s", title=f"run driver, {n} particles (no-op handlers)")
+    C.save(fig, path)
     print(f"run driver benchmark: {n} particles, 2D, pair table + fix brownian, {steps} steps, 1 rank")
     print(f"{'case':42s} {'atom-steps/s':>13s} {'calls':>6s} {'us/call':>9s} {'handler us':>11s} {'ghost us':>9s}")
     for label, r in rows:
@@ -83,4 +97,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

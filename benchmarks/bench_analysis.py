@@ -8,7 +8,7 @@ with the per-atom state columns d_pH d_zeta_V d_kappa_per_m) and runs the full
 ``tracemalloc`` in a second, untimed run (tracing slows numpy-heavy code several times).
 Flat memory: the 100-frame case must not need (much) more memory than the 10-frame case.
 
-    .venv/bin/python tests/benchmarks/bench_analysis.py [N_PARTICLES]
+    .venv/bin/python benchmarks/bench_analysis.py [--tiny] [--out DIR] [--particles N]
 """
 
 from __future__ import annotations
@@ -83,18 +83,24 @@ def case(path: str, frames: int) -> dict:
             "final_state": a.final["state"], "final_packing": a.final["packing_density"]}
 
 
-def main() -> None:
-    if len(sys.argv) > 1 and sys.argv[1] == "--case":
-        print(json.dumps(case(sys.argv[2], int(sys.argv[3]))))
+def main(argv=None) -> None:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "--case":
+        print(json.dumps(case(argv[1], int(argv[2]))))
         return
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
+    import _common as C
+
+    ap = C.parser(__doc__)
+    ap.add_argument("--particles", type=int, default=1000)
+    args = ap.parse_args(argv)
+    n, few, many = (60, 2, 4) if args.tiny else (args.particles, 10, 100)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        path = write_run(Path(tmp), n, 100)
-        print(f"synthetic run: {n} particles, 100 frames, {path.stat().st_size / 2**20:.1f} MB dump "
+        path = write_run(Path(tmp), n, many)
+        print(f"synthetic run: {n} particles, {many} frames, {path.stat().st_size / 2**20:.1f} MB dump "
               f"(written in {time.perf_counter() - t0:.1f} s)")
         rows = []
-        for frames in (10, 100):
+        for frames in (few, many):
             out = subprocess.run([sys.executable, __file__, "--case", str(path), str(frames)], check=True,
                                  capture_output=True, text=True)
             rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
@@ -104,8 +110,13 @@ def main() -> None:
         print(f"{r['frames']:7d} {r['particle_frames_per_s']:18.0f} {r['wall_s']:9.2f} "
               f"{r['tracemalloc_peak_MB']:22.1f} {r['maxrss_MB']:13.1f}  {r['final_state']} / "
               f"{r['final_packing']}")
+    C.write_csv(args.out, "analysis", rows)
+    fig, ax, fpath = C.figure(args.out, "analysis")
+    ax.bar([str(r["frames"]) for r in rows], [r["tracemalloc_peak_MB"] for r in rows])
+    ax.set(xlabel="frames analysed", ylabel="Python heap peak (MB)", title=f"analysis memory, {n} particles")
+    C.save(fig, fpath)
     ratio = rows[1]["tracemalloc_peak_MB"] / rows[0]["tracemalloc_peak_MB"]
-    print(f"memory 100 vs 10 frames: tracemalloc peak x{ratio:.2f}, "
+    print(f"memory {many} vs {few} frames: tracemalloc peak x{ratio:.2f}, "
           f"max RSS x{rows[1]['maxrss_MB'] / rows[0]['maxrss_MB']:.2f} (flat = about 1)")
 
 
