@@ -3,9 +3,12 @@
 The same deck (paper_stable: 300 particles, every effect, paper numerics) runs side by side in one
 process: "off" is the deck without its ``fix external`` (the particles keep their initial state),
 "every k" the deck with ``numerics.callback_interval = k``. Cases are interleaved and repeated
-(best of R) so that load from other processes hits them alike. Reported: atom-steps/s, the ratio
-to "off" (the goal: >= 0.9 at k = 100, >= 0.8 at k = 10), the cost per call
-((wall - wall_off) / calls) and the dispatcher's split (handler, ghost update, total in Python).
+(best of R) so that load from other processes hits them alike. The figure of merit is the CPU time
+of this process in the time loop (``time.process_time`` of a run of S steps minus that of a run of
+100 steps, which removes setup): on a machine shared with other work it is much less noisy than wall
+time (both are reported). Reported: the ratio of speed to "off" (the goal: >= 0.9 at k = 100,
+>= 0.8 at k = 10), the cost per call ((cpu - cpu_off) / calls) and the dispatcher's split (handler,
+ghost update, total in Python, wall clock).
 
     .venv/bin/python benchmarks/bench_callback.py [--tiny] [--scene paper_stable] [--steps 30000]
 """
@@ -15,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import re
 import tempfile
+import time
 from pathlib import Path
 
 import _common as C
@@ -43,30 +47,40 @@ def main(argv=None):
     from epd.run import build_scene_deck, run_deck
 
     decks = variants(build_scene_deck(args.scene))
+    short = 100
     best: dict = {}
+
+    def cpu_run(deck, folder, n):
+        t0 = time.process_time()
+        r = run_deck(deck, folder, steps=n, progress=False, comm=None, chunk_steps=n)
+        return time.process_time() - t0, r
+
     with tempfile.TemporaryDirectory() as tmp:
         run_deck(decks["off"], Path(tmp) / "warmup", steps=min(steps, 2000), progress=False, comm=None)
         for rep in range(reps):
             for key, deck in decks.items():
-                r = run_deck(deck, Path(tmp) / f"{key}_{rep}", steps=steps, progress=False, comm=None,
-                             chunk_steps=steps)
-                if key not in best or r.wall_time_s < best[key].wall_time_s:
-                    best[key] = r
-    off = best["off"]
+                c_short, _ = cpu_run(deck, Path(tmp) / f"{key}_{rep}s", short)
+                c_full, r = cpu_run(deck, Path(tmp) / f"{key}_{rep}", steps)
+                cpu = max(c_full - c_short, 1e-9)
+                if key not in best or cpu < best[key][0]:
+                    best[key] = (cpu, r)
+    cpu_off, off = best["off"]
     rows = []
-    for key, r in best.items():
+    for key, (cpu, r) in best.items():
         cb = r.callback or {}
         calls = cb.get("calls", 0)
         row = {"case": "off" if key == "off" else f"every {key}", "interval": 0 if key == "off" else key,
-               "natoms": r.natoms, "steps": r.steps_run, "atom_steps_per_s": r.atom_steps_per_s,
-               "ratio_to_off": off.wall_time_s / r.wall_time_s, "calls": calls}
+               "natoms": r.natoms, "steps": r.steps_run, "loop_cpu_s": cpu,
+               "atom_steps_per_cpu_s": r.natoms * (steps - short) / cpu, "ratio_to_off": cpu_off / cpu,
+               "wall_ratio_to_off": off.wall_time_s / r.wall_time_s, "calls": calls}
         if calls:
-            row["us_per_call"] = (r.wall_time_s - off.wall_time_s) / calls * 1e6
+            row["us_per_call"] = (cpu - cpu_off) / (calls * (steps - short) / steps) * 1e6
             row["python_us_per_call"] = cb["total_s"] / calls * 1e6
             row["handler_us_per_call"] = cb["handler_s"] / calls * 1e6
             row["ghost_us_per_call"] = cb["ghost_s"] / calls * 1e6
         rows.append(row)
-    C.finish(args.out, "callback", rows, ["case", "natoms", "steps", "atom_steps_per_s", "ratio_to_off", "calls",
+    C.finish(args.out, "callback", rows, ["case", "natoms", "steps", "atom_steps_per_cpu_s", "ratio_to_off",
+                                          "wall_ratio_to_off", "calls",
                                           "us_per_call", "python_us_per_call", "handler_us_per_call",
                                           "ghost_us_per_call"],
              f"callback on vs off: {args.scene}, {steps} steps, best of {reps}, 1 rank")

@@ -19,7 +19,7 @@ from _common import read_csv  # noqa: E402
 
 # benchmark -> (CSV name, columns that must hold finite positive numbers in every row)
 CASES = {
-    "callback": ("callback", ["atom_steps_per_s", "ratio_to_off"]),
+    "callback": ("callback", ["atom_steps_per_cpu_s", "ratio_to_off"]),
     "baseline": ("baseline", ["epd_atom_steps_per_s", "numpy_atom_steps_per_s", "speedup"]),
     "scaling": ("scaling", ["ns_per_atom_step", "ratio_to_smallest"]),
     "mpi": ("mpi", ["loop_speedup", "end_to_end_speedup"]),

@@ -177,25 +177,42 @@ class Dispatcher:
         self._has_q = int(lmp.extract_setting("q_flag")) == 1
         self._installed = False
         self._dtypes: dict[str, int] = {}
-        self._cache: dict[str, tuple] = {}
+        self._cache: dict[str, np.ndarray] = {}  # views of LAMMPS per-atom arrays, valid while nmax is
+        self._nmax = -1
+        self._owner = None  # serial ghost -> owner map (see _ghost_owners)
 
     # -- installation -------------------------------------------------------------------------
 
     def install(self) -> None:
-        """Register the callback with LAMMPS and zero the external-force array."""
-        self.lmp.set_fix_external_callback(self.fix_id, self._callback)
+        """Register the callback with LAMMPS and zero the external-force array.
+
+        The callback is registered through the C library directly (not ``lmp.set_fix_external_callback``,
+        whose wrapper builds three numpy arrays from raw pointers on every call): the dispatcher reads
+        the same arrays through its cached views (:meth:`_atom`), which costs nothing per call.
+        """
+        lmp = self.lmp
+
+        def raw(caller, ntimestep, nlocal, tag_ptr, x_ptr, fext_ptr):  # noqa: ARG001 - C signature
+            self._callback(caller, ntimestep, nlocal, None, None, None)
+
+        from lammps.core import ExceptionCheck  # noqa: PLC0415 - lammps is imported by then
+
+        cfunc = lmp.FIX_EXTERNAL_CALLBACK_FUNC(raw)
+        lmp.callback[self.fix_id] = {"function": cfunc, "caller": None}  # keeps cfunc alive, as lammps does
+        with ExceptionCheck(lmp):
+            lmp.lib.lammps_set_fix_external_callback(lmp.lmp, self.fix_id.encode(), cfunc, None)
         self._installed = True
         self.zero_external_force()
 
     def zero_external_force(self) -> None:
         """Zero fix external's force array for the local atoms (LAMMPS leaves it uninitialised)."""
+        self._refresh()
         nlocal = int(self.lmp.extract_global("nlocal"))
         if nlocal == 0:
             return
-        ptr = self.lmp.fix_external_get_force(self.fix_id)
-        if ptr:
-            f = self.lmp.numpy.darray(ptr, nlocal, 3)
-            f[:] = 0.0
+        f = self._fext()
+        if f is not None:
+            f[:nlocal] = 0.0
 
     # -- the callback -------------------------------------------------------------------------
 
@@ -203,7 +220,11 @@ class Dispatcher:
         # Never let an exception escape into ctypes: it would be printed and lost.
         t0 = time.perf_counter()
         try:
-            fext[:] = 0.0
+            self._refresh()
+            if fext is None:
+                fext = self._fext()
+            if fext is not None:
+                fext[:nlocal] = 0.0
             self.dispatch(int(ntimestep), int(nlocal), tag, x)
         except BaseException as exc:  # noqa: BLE001 - recorded and re-raised after the run
             self._record(int(ntimestep), exc)
@@ -215,22 +236,43 @@ class Dispatcher:
             self.error_step = step
             self.error_traceback = traceback.format_exc()
 
-    def _atom(self, name: str, n: int) -> np.ndarray:
-        """View of the first ``n`` entries of per-atom vector ``name``; cached until LAMMPS reallocates it.
+    def _refresh(self) -> None:
+        """Drop the cached views when LAMMPS reallocated its per-atom arrays.
 
-        ``lmp.numpy.extract_atom`` costs 10-20 us a call (type detection, size queries); one raw
-        pointer query costs about 4 us, and the cached view is reused while the address is the same.
+        Per-atom arrays (atom vectors, ``fix property/atom`` values, fix external's force array) are
+        (re)allocated together, and only when ``atom->nmax`` changes; sorting and migration move
+        values inside them. So the views stay valid while nmax does: one query per call instead
+        of one pointer query per array.
         """
-        dtype = self._dtypes.get(name)
-        if dtype is None:
-            dtype = self._dtypes[name] = self.lmp.extract_atom_datatype(name)
-        ptr = self.lmp.extract_atom(name, dtype)
-        addr = ctypes.cast(ptr, ctypes.c_void_p).value if ptr else None
-        cached = self._cache.get(name)
-        if cached is None or cached[0] != addr or len(cached[1]) < n:
-            view = self.lmp.numpy.extract_atom(name, dtype=dtype, nelem=max(n, 1))
-            cached = self._cache[name] = (addr, view)
-        return cached[1][:n]
+        nmax = int(self.lmp.extract_global("nmax", _LAMMPS_INT))
+        if nmax != self._nmax:
+            self._nmax = nmax
+            self._cache.clear()
+            self._owner = None
+
+    def _atom(self, name: str, n: int) -> np.ndarray:
+        """View of the first ``n`` entries of per-atom vector ``name`` (cached; see :meth:`_refresh`)."""
+        view = self._cache.get(name)
+        if view is None or len(view) < n:
+            dtype = self._dtypes.get(name)
+            if dtype is None:
+                dtype = self._dtypes[name] = self.lmp.extract_atom_datatype(name)
+            size = max(n, self._nmax, 1)
+            if name == "x":
+                view = self.lmp.numpy.extract_atom(name, dtype=dtype, nelem=size, dim=3)
+            else:
+                view = self.lmp.numpy.extract_atom(name, dtype=dtype, nelem=size)
+            self._cache[name] = view
+        return view[:n]
+
+    def _fext(self):
+        view = self._cache.get("__fext__")
+        if view is None:
+            ptr = self.lmp.fix_external_get_force(self.fix_id)
+            if not ptr:
+                return None
+            view = self._cache["__fext__"] = self.lmp.numpy.darray(ptr, max(self._nmax, 1), 3)
+        return view
 
     def _nghost(self) -> int:
         return int(self.lmp.extract_global("nghost", _LAMMPS_INT))
@@ -247,17 +289,17 @@ class Dispatcher:
         Called by LAMMPS through the callback; the driver calls it directly (``tag``/``x`` None)
         to re-apply the handlers after :meth:`rewind` at the end of a run.
         """
-        lmp = self.lmp
         if tag is None:
-            tag = lmp.numpy.extract_atom("id", nelem=nlocal)
-            x = lmp.numpy.extract_atom("x", nelem=nlocal, dim=3)
+            self._refresh()
+            tag = self._atom("id", nlocal)
+            x = self._atom("x", nlocal)
         nall, typ, q = self._views(nlocal)
         typ_local = typ[:nlocal]
         q_local = q[:nlocal] if q is not None else None
         props = {name: self._atom(name, nlocal) for name in self.prop_names}
         snap = _Snapshot(
             step=step,
-            tag=np.array(tag[:nlocal], copy=True),
+            tag=tag[:nlocal].copy(),
             type=typ_local.copy(),
             q=q_local.copy() if q_local is not None else None,
             props={k: v.copy() for k, v in props.items()},
@@ -271,8 +313,8 @@ class Dispatcher:
                 time_s=step * self.dt_s,
                 nlocal=nlocal,
                 tag=snap.tag,
-                x_m=_length_from_lammps(np.array(x[:nlocal], dtype=float)),
-                radius_m=_length_from_lammps(np.array(self._atom("radius", nlocal), dtype=float)),
+                x_m=_length_from_lammps(x[:nlocal]),
+                radius_m=_length_from_lammps(self._atom("radius", nlocal)),
                 type=typ_local,
                 q=q_local,
                 props=props,
@@ -293,8 +335,50 @@ class Dispatcher:
 
     # -- ghosts -------------------------------------------------------------------------------
 
+    def _ghost_owners(self, nlocal: int, nall: int, tag_local) -> np.ndarray | None:
+        """Serial run: the local index of the owner of every ghost (its periodic image), cached.
+
+        The ghost list and the local order change only when LAMMPS rebuilds neighbour lists (and
+        sorts atoms); the cache is checked against both tag arrays (two comparisons), and rebuilt
+        with one argsort + searchsorted when they differ. None when a ghost has no local owner
+        (cannot happen on one rank; the general path then handles it).
+        """
+        gtag = self._atom("id", nall)[nlocal:nall]
+        c = self._owner
+        if (c is not None and len(c[0]) == nlocal and len(c[1]) == nall - nlocal and np.array_equal(c[1], gtag)
+                and np.array_equal(c[0], tag_local)):
+            return c[2]
+        order = np.argsort(tag_local, kind="stable")
+        pos = np.searchsorted(tag_local[order], gtag)
+        pos[pos >= nlocal] = 0
+        owner = order[pos] if nlocal else pos
+        if nlocal == 0 or not np.array_equal(tag_local[owner], gtag):
+            self._owner = None
+            return None
+        self._owner = (tag_local.copy(), gtag.copy(), owner)
+        return owner
+
     def _update_ghosts(self, nlocal, nall, tag_local, old_type, old_q, typ, q) -> None:
         """Write changed (type, q) of local atoms into all ghosts with the same tag, on every rank."""
+        serial = self.comm is None or self.comm.Get_size() == 1
+        if serial:
+            if nall == nlocal:
+                return
+            owner = self._ghost_owners(nlocal, nall, tag_local)
+            if owner is not None:
+                # on one rank every ghost is an image of a local atom: copy the owners' values
+                new_t = typ[owner]
+                diff = typ[nlocal:nall] != new_t
+                if q is not None:
+                    new_q = q[owner]
+                    diff |= q[nlocal:nall] != new_q
+                count = int(np.count_nonzero(diff))
+                if count:
+                    typ[nlocal:nall] = new_t
+                    if q is not None:
+                        q[nlocal:nall] = new_q
+                    self.stats.ghost_updates += count
+                return
         changed = typ[:nlocal] != old_type
         if q is not None:
             changed |= q[:nlocal] != old_q
@@ -354,11 +438,12 @@ class Dispatcher:
             return False
         snap = self._snapshot
         lmp = self.lmp
+        self._refresh()
         nlocal = int(lmp.extract_global("nlocal"))
         nall, typ, q = self._views(nlocal)
         if snap is None or len(snap.tag) != nlocal:
             raise RuntimeError("rewind: local atoms changed since the callback")  # cannot happen between runs
-        tag_now = lmp.numpy.extract_atom("id", nelem=nlocal)
+        tag_now = self._atom("id", nlocal)
         if not np.array_equal(tag_now, snap.tag):
             raise RuntimeError("rewind: local atoms were reordered since the callback")
         new_type = typ[:nlocal].copy()

@@ -6,6 +6,7 @@ import numpy as np
 
 from .. import lammps_units as U
 from ..physics import electrochem, mobility
+from ..physics.state_lookup import ParticleStateTable
 from ..scene import F
 from .base import Effect
 
@@ -63,6 +64,7 @@ class StateHandler:
         self.viscosity = viscosity
         self.eps_r = eps_r
         self.wall_types = int(wall_types)  # > 0: set the flags i_wall_N = (type == N) of the electrode groups
+        self._table = None  # ParticleStateTable, built at the first call (perf: the callback's fixed cost)
 
     @classmethod
     def from_context(cls, ctx):
@@ -72,7 +74,30 @@ class StateHandler:
                    ctx.model.n_types if ctx.model.wall_tables else 0)
 
     def state(self, y_m, t_s, radius_m):
-        """(type, q, pH, zeta_V, kappa_per_m) for atoms at heights y_m (m) at time t_s (s)."""
+        """(type, q, pH, zeta_V, kappa_per_m) for atoms at heights y_m (m) at time t_s (s).
+
+        From a table in the base excess (epd.physics.state_lookup): within 1e-10 in pH and 1e-9
+        relative of :meth:`state_exact`, at a fraction of its per-call cost.
+        """
+        if self._table is None:
+            self._table = ParticleStateTable(self.conditions, self.zeta, self.radii, self.gamma, self.viscosity,
+                                             self.eps_r, self.drift)
+            self._q_per_N = U.efield_charge_to_lammps(1.0, self.field_ref_lammps)  # q is linear in the force
+        rows = self._table.state(y_m, t_s)
+        ph, zeta, kappa = rows[0], rows[1], rows[2]
+        b = np.searchsorted(self.edges[1:-1], ph, side="right")  # = clip(searchsorted(edges) - 1, 0, K - 1)
+        if len(self.radii) == 1:
+            typ = (b + 1).astype(np.int32)
+            force = rows[3] if self.drift else None
+        else:
+            c = np.argmin(np.abs(np.asarray(radius_m)[:, None] - self.radii[None, :]), axis=1)
+            typ = (b * self.n_classes + c + 1).astype(np.int32)
+            force = rows[3 + c, np.arange(len(ph))] if self.drift else None
+        q = force * self._q_per_N if self.drift else np.zeros(len(ph))
+        return typ, q, ph, zeta, kappa
+
+    def state_exact(self, y_m, t_s, radius_m):
+        """:meth:`state` by the exact chain (electrochem.local_state, zeta, mobility): the reference."""
         st = electrochem.local_state(self.conditions, np.maximum(np.asarray(y_m, dtype=float), 0.0), float(t_s))
         ph = np.asarray(st.pH, dtype=float)
         zeta = np.asarray(self.zeta(ph), dtype=float)

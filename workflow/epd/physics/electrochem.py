@@ -94,6 +94,7 @@ __all__ = [
     "closure_equilibrium",
     "conductivity_S_m",
     "local_state",
+    "local_state_from_excess",
     "surface_ph",
     "ph_crossing_time_s",
     "ph_range",
@@ -468,9 +469,20 @@ def local_state(conditions: CathodeConditions, x_m, t_s) -> LocalState:
     t = _nonneg_array("t_s", t_s)
     x, t = np.broadcast_arrays(x, t)
     c = conditions
-    excess = base_excess(x, t, c.current_density_A_m2, c.D_profile, c.profile)
+    return local_state_from_excess(c, base_excess(x, t, c.current_density_A_m2, c.D_profile, c.profile))
+
+
+def local_state_from_excess(conditions: CathodeConditions, excess_mol_m3) -> LocalState:
+    """Local electrolyte state where the generated-base excess is ``excess_mol_m3`` (mol/m^3, >= 0).
+
+    Everything in :func:`local_state` after the transport step depends on (x, t) only through the
+    excess Delta(x, t): this is that part (closure, Eq. 8, conductivity, E = j/sigma), so that
+    smooth functions of the state can be tabulated once in Delta (epd.physics.state_lookup).
+    """
+    c = conditions
+    excess = np.asarray(excess_mol_m3, dtype=float)
     c_h, c_oh, c_a, c_counter = _closure(c, excess)
-    c_mg = np.full(x.shape, c.mg_mol_m3)
+    c_mg = np.full(excess.shape, c.mg_mol_m3)
     ions = (c_h, c_oh, c_mg, c_a, c_counter)
     kappa = debye_kappa(ions, ION_VALENCES, c.eps_r, c.temperature_K)
     sigma = conductivity_S_m(ions, ION_VALENCES, ION_DIFFUSIVITIES, c.temperature_K)
