@@ -12,9 +12,6 @@ import json
 from pathlib import Path
 
 from ..constants import ZRO2_RADIUS
-from ..physics.dlvo import dlvo_landscape
-from ..physics.electrochem import CathodeConditions, local_state, ph_crossing_time_s
-from ..physics.zeta import ZetaCurve
 
 DEFAULT_CONDITIONS = dict(ph0=4.0, mg_mM=0.02, current_density_mA_cm2=0.2)
 
@@ -31,6 +28,10 @@ def register(subparsers) -> None:
 
 def physics_summary(out: Path) -> dict:
     """Landscapes and pH profiles of the default conditions; writes figures into ``out``."""
+    from ..physics.dlvo import dlvo_landscape  # noqa: PLC0415 - lazy: `epd --help` starts fast
+    from ..physics.electrochem import CathodeConditions, local_state, ph_crossing_time_s  # noqa: PLC0415
+    from ..physics.zeta import ZetaCurve  # noqa: PLC0415
+
     from ..plotting.ph_profile import plot_ph_profiles
 
     zeta = ZetaCurve.default()

@@ -56,8 +56,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import erfc
 
 from ..constants import (
     D_CL,
@@ -153,6 +151,8 @@ def ierfc(z):
     ierfc(0) = 1/sqrt(pi); ierfc(z) ~ exp(-z^2)/(2 sqrt(pi) z^2) for large z. Values beyond
     z = 26 (< 1e-297) are returned as 0 exactly, so +inf and huge z give 0 without warnings.
     """
+    from scipy.special import erfc  # noqa: PLC0415 - scipy only when needed: `epd --help` starts fast
+
     z = np.asarray(z, dtype=float)
     zc = np.minimum(z, _IERFC_ZMAX)
     val = np.exp(-zc * zc) / _SQRT_PI - zc * erfc(zc)
@@ -514,6 +514,8 @@ def ph_crossing_time_s(conditions: CathodeConditions, target_pH, t_max_s=1000.0)
     The surface pH rises monotonically with t. Returns 0.0 if the surface is already at or above
     ``target_pH`` at t = 0, and None if it is not reached within ``t_max_s``.
     """
+    from scipy.optimize import brentq  # noqa: PLC0415 - scipy only when needed: `epd --help` starts fast
+
     target = _finite_number("target_pH", target_pH, "finite pH", lambda v: True)
     t_max = _finite_number("t_max_s", t_max_s, "finite > 0 (s)", lambda v: v > 0.0)
 
