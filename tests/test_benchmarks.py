@@ -48,3 +48,16 @@ def test_benchmark_tiny(name, tmp_path):
             v = float(r[c])
             assert math.isfinite(v) and v > 0, (c, r)
     assert (tmp_path / f"{csv_name}.png").stat().st_size > 1000
+
+
+def test_accuracy_study_tiny(tmp_path):
+    out = subprocess.run([sys.executable, str(BENCH / "accuracy_study.py"), "--tiny", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    rows = read_csv(tmp_path / "study.csv")
+    assert {r["setting"] for r in rows} == {"reference", "rng uniform"}
+    for r in rows:
+        assert r["failed"] == "0" and r["states"] == "stable"
+        assert float(r["cpu_s_per_sim_s"]) > 0
+    assert (tmp_path / "pareto.png").stat().st_size > 1000
+    assert "| stable | noise | rng uniform |" in (tmp_path / "README_table.md").read_text()

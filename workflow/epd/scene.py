@@ -229,6 +229,9 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "seed": F("int", 12345, "random seed (placement, noise)", "", 1, 2**31 - 1),
         "min_gap_nm": F("float", 5.0, "smallest surface gap between initially placed particles", "nm", 0, 1e4),
         "neighbor_skin_nm": F("float", 50.0, "neighbor-list skin", "nm", 1, 1e5),
+        "preset": F("choice", None, "numerics preset (epd.presets): defaults for the numerics keys this scene "
+                    "does not set; absent = the defaults above", choices=("fast", "balanced", "accurate"),
+                    nullable=True),
     },
     "outputs": {
         "dump_interval_s": F("float", 0.02, "simulated time between dump frames", "s", 0, 1e4, lo_open=True),
@@ -386,6 +389,9 @@ def _validate(raw: dict, base_dir: Path | None) -> dict:
         irow = {"style": irow}
     doc["integrator"] = _section("integrator", irow, SCHEMA["integrator"])["style"]
     doc["numerics"] = _section("numerics", raw.get("numerics"), SCHEMA["numerics"])
+    from .presets import apply_preset  # noqa: PLC0415 - presets fill keys the scene leaves out
+
+    doc["numerics"] = apply_preset(_mapping("numerics", raw.get("numerics")), doc["numerics"], SCHEMA["numerics"])
     doc["outputs"] = _section("outputs", raw.get("outputs"), SCHEMA["outputs"])
     doc["effects"] = _validate_effects(raw.get("effects"), doc["integrator"])
 

@@ -1,0 +1,347 @@
+"""What accuracy costs in time: outcomes of short depositions, one numerics knob at a time.
+
+For each of the three paper states (paper_stable, paper_flocculated, paper_coagulated, as shipped
+but smaller and shorter, see BASE) and several seeds, a reference run at the finest setting of every
+knob (REFERENCE) is compared with runs that change one knob (KNOBS). Outcomes come from the
+analysis as users call it (``epd analyze DUMP --json``): the final suspension state, packing
+density, psi6, deposit count, primary-bound fraction and t_c. For each knob and state:
+
+- error of each outcome = |mean over seeds - reference mean|, next to the seed-to-seed spread of
+  the reference (standard deviation over seeds): an error below the spread is not measurable
+  with this many seeds, i.e. the knob is free at this setting;
+- state agreement: fraction of seeds whose final state equals the reference run's of the same seed;
+- cost: CPU seconds of the whole run (deck build + LAMMPS setup + loop) and wall seconds of the
+  time loop, both per simulated second (CPU time is robust on a shared machine, wall is not).
+
+Outputs in OUT (default benchmarks/results/study): runs/<id>/result.json (one per run, reused when
+the study is restarted: the study is resumable), study.csv (one row per state x knob), the Pareto
+plot pareto.png (cost vs worst error/spread) and README_table.md (the table for the README).
+
+    nice .venv/bin/python benchmarks/accuracy_study.py --reduced   # <= 40 min of one core (2 seeds)
+    .venv/bin/python benchmarks/accuracy_study.py --full -j 2      # every knob, 4 seeds, 300 particles
+    .venv/bin/python benchmarks/accuracy_study.py --tiny           # seconds: the test suite runs this
+    .venv/bin/python benchmarks/accuracy_study.py --report         # tables and plot from the runs so far
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import dataclasses
+import hashlib
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import _common as C
+
+STATES = {"stable": "paper_stable", "flocculated": "paper_flocculated", "coagulated": "paper_coagulated"}
+
+# Short depositions: 10x the paper's current density, so that particles reach the cathode and the
+# pH front moves within the short run (the study compares numerics, not the paper's figure).
+BASE = {
+    "reduced": {"count": 100, "size_um": [20.0, 30.0], "current_mA_cm2": 2.0,
+                "duration_s": {"stable": 0.1, "flocculated": 0.1, "coagulated": 0.02}, "seeds": [11, 12]},
+    "full": {"count": 300, "size_um": [40.0, 60.0], "current_mA_cm2": 2.0,
+             "duration_s": {"stable": 0.5, "flocculated": 0.5, "coagulated": 0.1}, "seeds": [11, 12, 13, 14]},
+    "tiny": {"count": 20, "size_um": [10.0, 15.0], "current_mA_cm2": 2.0,
+             "duration_s": {"stable": 0.002, "flocculated": 0.002, "coagulated": 0.0005}, "seeds": [11],
+             "numerics": {"state_bins": 2}},
+}
+
+#: The reference: the finest setting of each knob that the study can afford in every run. Finer
+#: settings that cost setup time (table_tolerance 1e-4: 4x the table points; 16 state bins: 4x the
+#: tables) are variants of the full study instead.
+REFERENCE = {"dt_safety": 0.5, "table_tolerance": 1e-3, "table_max_points": 200000, "state_bins": 8,
+             "callback_interval": 10}
+
+#: (knob, setting label, change): numerics overrides, or a special key handled in scene_and_deck
+KNOBS = [
+    ("dt", "dt_safety 1 (the shipped dt)", {"numerics": {"dt_safety": 1.0}}),
+    ("dt", "2 x the dt limit", {"dt_factor": 2.0}),
+    ("dt", "4 x the dt limit", {"dt_factor": 4.0}),
+    ("table_tolerance", "1e-2", {"numerics": {"table_tolerance": 1e-2}}),
+    ("table_tolerance", "1e-4", {"numerics": {"table_tolerance": 1e-4}}),
+    ("state_bins", "2", {"numerics": {"state_bins": 2}}),
+    ("state_bins", "16", {"numerics": {"state_bins": 16}}),
+    ("callback_interval", "100", {"numerics": {"callback_interval": 100}}),
+    ("callback_interval", "1000", {"numerics": {"callback_interval": 1000}}),
+    ("noise", "rng uniform", {"rng": "uniform"}),
+    ("h_min", "4 nm", {"numerics": {"h_min_nm": 4.0}}),
+    ("h_min", "1 nm", {"numerics": {"h_min_nm": 1.0}}),
+    ("cutoff", "edl_cutoff_debye 5", {"numerics": {"edl_cutoff_debye": 5.0}}),
+    ("contact_softening", "1e-4 (stiffer)", {"numerics": {"contact_softening": 1e-4}}),
+    ("integrator", "dem", {"integrator": "dem"}),
+    ("profile", "exact ierfc", {"profile": "exact"}),
+    ("closure", "equilibrium", {"closure": "equilibrium"}),
+]
+REDUCED_KNOBS = {"dt_safety 1 (the shipped dt)", "2 x the dt limit", "4 x the dt limit", "1e-2", "2",
+                 "100", "1000", "rng uniform", "4 nm", "exact ierfc"}
+TINY_KNOBS = {"rng uniform"}
+TINY_STATES = ["stable"]
+
+OUTCOMES = ["packing_density", "psi6", "deposit_count", "f_primary", "t_c_s"]
+
+
+# -- one run ----------------------------------------------------------------------------------
+
+def scene_dict(state: str, size: str, change: dict, seed: int) -> dict:
+    from epd.scene import load_scene
+
+    b = BASE[size]
+    d = load_scene(STATES[state]).to_dict()
+    d["name"] = f"study_{state}"
+    d["particles"]["count"] = b["count"]
+    d["domain"]["size_um"] = list(b["size_um"])
+    d["process"]["current_density_mA_cm2"] = b["current_mA_cm2"]
+    t = b["duration_s"][state]
+    d["process"]["duration_s"] = t
+    d["outputs"].update(dump_interval_s=t / 8, thermo_interval_s=t / 8, restart_interval_s=t)
+    d["numerics"].update(REFERENCE)
+    d["numerics"].update(b.get("numerics", {}))
+    d["numerics"]["seed"] = seed
+    d["numerics"].update(change.get("numerics", {}))
+    if "integrator" in change:
+        d["integrator"] = change["integrator"]
+    if "closure" in change:
+        d["suspension"]["closure"] = change["closure"]
+    if "profile" in change:
+        d["effects"] = [{"electrolysis": {"profile": change["profile"]}} if (e == "electrolysis" or (
+            isinstance(e, dict) and "electrolysis" in e)) else e for e in d["effects"]]
+    return d
+
+
+def scene_and_deck(state: str, size: str, change: dict, seed: int):
+    from epd.run import build_scene_deck
+    from epd.scene import scene_from_dict
+
+    d = scene_dict(state, size, change, seed)
+    if "dt_factor" in change:  # dt above the stability limit (allowed explicitly): is the criterion tight?
+        limit = build_scene_deck(scene_from_dict(d)).dt_limit_s
+        d["numerics"].update(dt_s=float(change["dt_factor"]) * limit, allow_unstable_dt=True)
+    deck = build_scene_deck(scene_from_dict(d))
+    if change.get("rng"):
+        setup = deck.setup.replace(" rng gaussian ", f" rng {change['rng']} ")
+        assert setup != deck.setup, "no fix brownian ... rng gaussian in the deck"
+        deck = dataclasses.replace(deck, setup=setup)
+    return deck
+
+
+def run_one(spec: dict, folder: Path) -> dict:
+    """Run one (state, knob, seed) in this process; analyse with `epd analyze --json`."""
+    from epd.errors import SimulationError
+    from epd.run import run_deck
+
+    t0 = time.perf_counter()
+    c0 = time.process_time()
+    res = {"spec": spec, "error": None}
+    try:
+        deck = scene_and_deck(spec["state"], spec["size"], spec["change"], spec["seed"])
+        res["dt_s"] = deck.dt_s
+        build_cpu = time.process_time() - c0
+        r = run_deck(deck, folder / "run", progress=False, comm=None)
+        res.update(steps=r.steps_run, loop_wall_s=r.wall_time_s, simulated_s=r.simulated_time_s,
+                   build_cpu_s=build_cpu)
+    except SimulationError as exc:
+        res["error"] = str(exc)
+    except Exception as exc:  # noqa: BLE001 - a refused setting (InputError) is a result too
+        res["error"] = f"{type(exc).__name__}: {exc}"
+    res["cpu_s"] = time.process_time() - c0
+    res["wall_s"] = time.perf_counter() - t0
+    dump = folder / "run" / "dump.lammpstrj"
+    if res["error"] is None and dump.exists():
+        out = subprocess.run([sys.executable, "-m", "epd.cli", "analyze", str(dump), "--json"], capture_output=True,
+                             text=True)
+        if out.returncode == 0:
+            j = json.loads(out.stdout)
+            fin = j["final"]
+            res["outcomes"] = {"state": fin.get("state"), "t_c_s": j.get("t_c_s"),
+                               **{k: fin.get(k) for k in OUTCOMES if k != "t_c_s"}}
+        else:
+            res["error"] = "analysis failed: " + out.stderr.strip().splitlines()[-1][:300]
+    return res
+
+
+def run_id(spec: dict) -> str:
+    key = json.dumps(spec, sort_keys=True)
+    return f"{spec['state']}_{spec['label_slug']}_s{spec['seed']}_{hashlib.sha1(key.encode()).hexdigest()[:8]}"
+
+
+def run_in_child(spec: dict, runs: Path) -> dict:
+    folder = runs / run_id(spec)
+    done = folder / "result.json"
+    if done.exists():
+        return json.loads(done.read_text())
+    folder.mkdir(parents=True, exist_ok=True)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    subprocess.run([sys.executable, __file__, "--one", json.dumps(spec), str(folder)], check=False,
+                   capture_output=True, text=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if not done.exists():  # the child died: record it
+        done.write_text(json.dumps({"spec": spec, "error": "run process failed"}))
+    res = json.loads(done.read_text())
+    res["child_cpu_s"] = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    done.write_text(json.dumps(res))
+    for f in ("run/dump.lammpstrj",):  # keep the folder small; the outcomes are in result.json
+        p = folder / f
+        if p.exists() and p.stat().st_size > 20e6:
+            p.unlink()
+    return res
+
+
+# -- the study --------------------------------------------------------------------------------
+
+def specs(size: str, states) -> list[dict]:
+    allowed = {"reduced": REDUCED_KNOBS, "tiny": TINY_KNOBS, "full": {k[1] for k in KNOBS}}[size]
+    knobs = [("reference", "reference", {})] + [k for k in KNOBS if k[1] in allowed]
+    out = []
+    for seed in BASE[size]["seeds"]:
+        for state in states:
+            for knob, label, change in knobs:
+                slug = "".join(ch if ch.isalnum() else "_" for ch in f"{knob}_{label}")[:40]
+                out.append({"state": state, "size": size, "knob": knob, "label": label, "label_slug": slug,
+                            "change": change, "seed": seed})
+    # references of every seed first (the spread), then the knobs seed by seed (partial results usable)
+    return sorted(out, key=lambda s: (s["knob"] != "reference", s["seed"]))
+
+
+def _mean(v):
+    v = [x for x in v if x is not None and not (isinstance(x, float) and math.isnan(x))]
+    return sum(v) / len(v) if v else None
+
+
+def _std(v):
+    v = [x for x in v if x is not None]
+    if len(v) < 2:
+        return None
+    m = sum(v) / len(v)
+    return math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
+
+
+def summarise(results: list[dict]) -> list[dict]:
+    rows = []
+    by = {}
+    for r in results:
+        s = r["spec"]
+        by.setdefault((s["state"], s["knob"], s["label"]), []).append(r)
+    for (state, knob, label), rr in sorted(by.items(), key=lambda kv: (kv[0][0], kv[0][1] != "reference")):
+        ref = by.get((state, "reference", "reference"), [])
+        ref_by_seed = {r["spec"]["seed"]: r for r in ref}
+        ok = [r for r in rr if r.get("outcomes")]
+        row = {"state": state, "knob": knob, "setting": label, "runs": len(rr), "failed": len(rr) - len(ok)}
+        if rr and not ok:
+            row["note"] = (rr[0].get("error") or "")[:160]
+        sim = sum(r.get("simulated_s", 0) for r in ok)
+        if sim:
+            row["cpu_s_per_sim_s"] = sum(r.get("child_cpu_s", r.get("cpu_s", 0)) for r in ok) / sim
+            row["loop_wall_s_per_sim_s"] = sum(r.get("loop_wall_s", 0) for r in ok) / sim
+        agree = [r["outcomes"]["state"] == ref_by_seed[r["spec"]["seed"]]["outcomes"]["state"] for r in ok
+                 if r["spec"]["seed"] in ref_by_seed and ref_by_seed[r["spec"]["seed"]].get("outcomes")]
+        row["state_agreement"] = sum(agree) / len(agree) if agree else None
+        row["states"] = "/".join(sorted({r["outcomes"]["state"] for r in ok})) if ok else ""
+        worst = 0.0
+        for k in OUTCOMES:
+            m = _mean([r["outcomes"].get(k) for r in ok])
+            ref_vals = [r["outcomes"].get(k) for r in ref if r.get("outcomes")]
+            mr, sd = _mean(ref_vals), _std(ref_vals)
+            row[f"{k}"] = m
+            if m is not None and mr is not None:
+                row[f"{k}_err"] = abs(m - mr)
+                row[f"{k}_spread"] = sd
+                if sd:
+                    worst = max(worst, abs(m - mr) / sd)
+        row["worst_err_over_spread"] = worst
+        rows.append(row)
+    return rows
+
+
+def report(out: Path, results: list[dict]) -> list[dict]:
+    rows = summarise(results)
+    cols = ["state", "knob", "setting", "runs", "failed", "states", "state_agreement", "cpu_s_per_sim_s",
+            "loop_wall_s_per_sim_s", "worst_err_over_spread"] + [f"{k}_err" for k in OUTCOMES] + \
+        [f"{k}_spread" for k in OUTCOMES] + OUTCOMES + ["note"]
+    C.finish(out, "study", rows, cols[:10] + ["packing_density_err", "packing_density_spread", "psi6_err",
+                                              "t_c_s_err", "t_c_s_spread"],
+             "accuracy study: one knob at a time against the reference")
+    C.write_csv(out, "study", [{c: r.get(c, "") for c in cols} for r in rows])
+    # README table
+    lines = ["| state | knob | setting | state agreement | worst error / seed spread | CPU s per simulated s |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        sa = r.get("state_agreement")
+        cpu = r.get("cpu_s_per_sim_s")
+        lines.append(f"| {r['state']} | {r['knob']} | {r['setting']} | "
+                     f"{'-' if sa is None else f'{sa:.2f}'} | {r.get('worst_err_over_spread', 0):.2f} | "
+                     f"{'-' if cpu is None else f'{cpu:.0f}'}"
+                     f"{' (' + r['note'][:60] + ')' if r.get('note') else ''} |")
+    (out / "README_table.md").write_text("\n".join(lines) + "\n")
+    # Pareto plot: cost vs worst error / spread, one colour per state
+    fig, ax, path = C.figure(out, "pareto")
+    for state, mk in zip(STATES, "osD", strict=True):
+        rr = [r for r in rows if r["state"] == state and r.get("cpu_s_per_sim_s")]
+        if not rr:
+            continue
+        ax.scatter([r["cpu_s_per_sim_s"] for r in rr], [max(r["worst_err_over_spread"], 1e-2) for r in rr],
+                   marker=mk, label=state)
+        for r in rr:
+            ax.annotate(r["setting"] if r["knob"] != "reference" else "reference",
+                        (r["cpu_s_per_sim_s"], max(r["worst_err_over_spread"], 1e-2)), fontsize=6)
+    ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax.set(xscale="log", yscale="log", xlabel="CPU s per simulated s (whole run, 1 core)",
+           ylabel="worst |error| / seed spread (outcomes)", title="accuracy vs cost (below 1: not measurable)")
+    ax.legend()
+    C.save(fig, path)
+    return rows
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "--one":
+        spec, folder = json.loads(argv[1]), Path(argv[2])
+        res = run_one(spec, folder)
+        (folder / "result.json").write_text(json.dumps(res, default=float))
+        return None
+    ap = C.parser(__doc__)
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--reduced", action="store_true", help="the <= 40 min version (default)")
+    g.add_argument("--full", action="store_true")
+    ap.add_argument("--report", action="store_true", help="only summarise the runs already done")
+    ap.add_argument("-j", "--jobs", type=int, default=1, help="runs in parallel (one core each)")
+    ap.add_argument("--states", nargs="+", default=list(STATES), choices=list(STATES))
+    args = ap.parse_args(argv)
+    size = "tiny" if args.tiny else "full" if args.full else "reduced"
+    out = args.out / "study" if args.out == C.RESULTS else args.out
+    if size != "reduced" and args.out == C.RESULTS:
+        out = C.RESULTS / f"study_{size}"
+    runs = out / "runs"
+    runs.mkdir(parents=True, exist_ok=True)
+    todo = specs(size, TINY_STATES if size == "tiny" else args.states)
+    results = []
+    if args.report:
+        for p in sorted(runs.glob("*/result.json")):
+            results.append(json.loads(p.read_text()))
+        return report(out, results)
+    t0 = time.perf_counter()
+    with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        futs = {pool.submit(run_in_child, s, runs): s for s in todo}
+        for i, f in enumerate(cf.as_completed(futs), 1):
+            r = f.result()
+            results.append(r)
+            s = r["spec"]
+            o = r.get("outcomes") or {}
+            print(f"[{i}/{len(todo)} {time.perf_counter() - t0:6.0f} s] {s['state']:11s} {s['knob']:17s} "
+                  f"{s['label']:28s} seed {s['seed']}: {o.get('state', '-')}, cpu {r.get('child_cpu_s', 0):.0f} s"
+                  f"{'  ERROR ' + r['error'][:100] if r.get('error') else ''}", flush=True)
+            if i % 6 == 0:
+                report(out, results)
+    return report(out, results)
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    main()
