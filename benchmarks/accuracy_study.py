@@ -80,12 +80,25 @@ KNOBS = [
     ("profile", "exact ierfc", {"profile": "exact"}),
     ("closure", "equilibrium", {"closure": "equilibrium"}),
 ]
-REDUCED_KNOBS = {"dt_safety 1 (the shipped dt)", "2 x the dt limit", "4 x the dt limit", "1e-2", "2",
-                 "100", "1000", "rng uniform", "4 nm", "exact ierfc"}
+#: the reduced study's knobs, in the order they run (the most informative first: a partial study is usable)
+REDUCED_KNOBS = ["4 x the dt limit", "rng uniform", "1000", "2", "1e-2", "dt_safety 1 (the shipped dt)",
+                 "2 x the dt limit", "4 nm"]
 TINY_KNOBS = {"rng uniform"}
 TINY_STATES = ["stable"]
 
-OUTCOMES = ["packing_density", "psi6", "deposit_count", "f_primary", "t_c_s"]
+OUTCOMES = ["packing_density", "psi6", "deposit_count", "f_primary", "f_secondary", "t_c_s"]
+
+
+def analyse(dump: Path) -> tuple[dict | None, str | None]:
+    """Outcomes of one run from `epd analyze DUMP --json` (the users' entry point)."""
+    out = subprocess.run([sys.executable, "-m", "epd.cli", "analyze", str(dump), "--json"], capture_output=True,
+                         text=True)
+    if out.returncode != 0:
+        return None, "analysis failed: " + (out.stderr.strip().splitlines() or ["?"])[-1][:300]
+    j = json.loads(out.stdout)
+    fin = j["final"]
+    return {"state": fin.get("state"), "t_c_s": j.get("t_c_s"),
+            **{k: fin.get(k) for k in OUTCOMES if k != "t_c_s"}}, None
 
 
 # -- one run ----------------------------------------------------------------------------------
@@ -155,15 +168,9 @@ def run_one(spec: dict, folder: Path) -> dict:
     res["wall_s"] = time.perf_counter() - t0
     dump = folder / "run" / "dump.lammpstrj"
     if res["error"] is None and dump.exists():
-        out = subprocess.run([sys.executable, "-m", "epd.cli", "analyze", str(dump), "--json"], capture_output=True,
-                             text=True)
-        if out.returncode == 0:
-            j = json.loads(out.stdout)
-            fin = j["final"]
-            res["outcomes"] = {"state": fin.get("state"), "t_c_s": j.get("t_c_s"),
-                               **{k: fin.get(k) for k in OUTCOMES if k != "t_c_s"}}
-        else:
-            res["error"] = "analysis failed: " + out.stderr.strip().splitlines()[-1][:300]
+        res["outcomes"], err = analyse(dump)
+        if err:
+            res["error"] = err
     return res
 
 
@@ -176,7 +183,13 @@ def run_in_child(spec: dict, runs: Path) -> dict:
     folder = runs / run_id(spec)
     done = folder / "result.json"
     if done.exists():
-        return json.loads(done.read_text())
+        res = json.loads(done.read_text())
+        o = res.get("outcomes")
+        dump = folder / "run" / "dump.lammpstrj"
+        if o is not None and any(k not in o for k in OUTCOMES) and dump.exists():  # outcomes added later
+            res["outcomes"], _ = analyse(dump)
+            done.write_text(json.dumps(res))
+        return res
     folder.mkdir(parents=True, exist_ok=True)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run([sys.executable, __file__, "--one", json.dumps(spec), str(folder)], check=False,
@@ -197,12 +210,13 @@ def run_in_child(spec: dict, runs: Path) -> dict:
 # -- the study --------------------------------------------------------------------------------
 
 def specs(size: str, states) -> list[dict]:
-    allowed = {"reduced": REDUCED_KNOBS, "tiny": TINY_KNOBS, "full": {k[1] for k in KNOBS}}[size]
-    knobs = [("reference", "reference", {})] + [k for k in KNOBS if k[1] in allowed]
+    allowed = {"reduced": REDUCED_KNOBS, "tiny": list(TINY_KNOBS), "full": [k[1] for k in KNOBS]}[size]
+    knobs = [("reference", "reference", {})] + sorted((k for k in KNOBS if k[1] in allowed),
+                                                      key=lambda k: allowed.index(k[1]))
     out = []
     for seed in BASE[size]["seeds"]:
-        for state in states:
-            for knob, label, change in knobs:
+        for knob, label, change in knobs:
+            for state in states:
                 slug = "".join(ch if ch.isalnum() else "_" for ch in f"{knob}_{label}")[:40]
                 out.append({"state": state, "size": size, "knob": knob, "label": label, "label_slug": slug,
                             "change": change, "seed": seed})
@@ -269,16 +283,30 @@ def report(out: Path, results: list[dict]) -> list[dict]:
                                               "t_c_s_err", "t_c_s_spread"],
              "accuracy study: one knob at a time against the reference")
     C.write_csv(out, "study", [{c: r.get(c, "") for c in cols} for r in rows])
-    # README table
-    lines = ["| state | knob | setting | state agreement | worst error / seed spread | CPU s per simulated s |",
-             "|---|---|---|---|---|---|"]
+    # README table: each outcome as "mean (error vs reference)", the reference row with its seed spread
+    def cell(r, k):
+        m = r.get(k)
+        if m is None:
+            return "-"
+        if r["knob"] == "reference":
+            sd = r.get(f"{k}_spread")
+            return f"{m:.3g}" + (f" ± {sd:.2g}" if sd is not None else "")
+        e = r.get(f"{k}_err")
+        return f"{m:.3g} ({e:.2g})" if e is not None else f"{m:.3g}"
+
+    refcost = {r["state"]: r.get("cpu_s_per_sim_s") for r in rows if r["knob"] == "reference"}
+    lines = ["| state | knob | setting | runs ok | state = ref | deposit count | f_primary | f_secondary | t_c (s) "
+             "| worst err / spread | CPU s per sim. s (x ref) |", "|" + "---|" * 11]
     for r in rows:
         sa = r.get("state_agreement")
         cpu = r.get("cpu_s_per_sim_s")
-        lines.append(f"| {r['state']} | {r['knob']} | {r['setting']} | "
-                     f"{'-' if sa is None else f'{sa:.2f}'} | {r.get('worst_err_over_spread', 0):.2f} | "
-                     f"{'-' if cpu is None else f'{cpu:.0f}'}"
-                     f"{' (' + r['note'][:60] + ')' if r.get('note') else ''} |")
+        rc = refcost.get(r["state"])
+        cost = "-" if cpu is None else f"{cpu:.0f}" + (f" (x{cpu / rc:.2f})" if rc else "")
+        note = f" {r['note'][:70]}" if r.get("note") else ""
+        lines.append(f"| {r['state']} | {r['knob']} | {r['setting']} | {r['runs'] - r['failed']}/{r['runs']}{note} | "
+                     f"{'-' if sa is None else f'{sa:.2f}'} | {cell(r, 'deposit_count')} | {cell(r, 'f_primary')} | "
+                     f"{cell(r, 'f_secondary')} | {cell(r, 't_c_s')} | {r.get('worst_err_over_spread', 0):.2f} | "
+                     f"{cost} |")
     (out / "README_table.md").write_text("\n".join(lines) + "\n")
     # Pareto plot: cost vs worst error / spread, one colour per state
     fig, ax, path = C.figure(out, "pareto")
@@ -324,7 +352,7 @@ def main(argv=None):
     results = []
     if args.report:
         for p in sorted(runs.glob("*/result.json")):
-            results.append(json.loads(p.read_text()))
+            results.append(run_in_child(json.loads(p.read_text())["spec"], runs))
         return report(out, results)
     t0 = time.perf_counter()
     with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:

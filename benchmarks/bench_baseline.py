@@ -42,6 +42,9 @@ def scene_for(n: int, base: str = "paper_stable", effects=EFFECTS, dimension: in
         d["domain"]["size_um"] = [20.0 * s, 40.0 * s, 20.0 * s]
         d["domain"]["suspension"]["fraction"] = 0.2
     d["particles"]["count"] = n
+    # pairs placed at the bulk barrier (6.9 nm) can cross it in the first steps; among 100,000
+    # particles some do, and fall into the primary minimum too fast for dt (see the README)
+    d["numerics"]["min_gap_nm"] = 50.0
     d["effects"] = list(effects)
     d["name"] = f"{base}_n{n}"
     return scene_from_dict(d)

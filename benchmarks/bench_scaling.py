@@ -2,7 +2,9 @@
 
 paper_stable's physics without electrolysis (bulk state; see bench_baseline.scene_for) with the box
 scaled to keep the suspension fraction; each size runs about the same number of atom-steps. Reported:
-ns per atom-step and its ratio to the smallest N of the same dimension, plus the deck build time.
+ns per atom-step (CPU time of the loop: a run of S steps minus a run of S/10, so setup cancels; CPU
+time is robust on a shared machine) and its ratio to the smallest N of the same dimension, plus the
+wall-clock figure and the deck build time.
 ``--extra "CMD"`` appends LAMMPS commands to every deck (e.g. ``"atom_modify sort 0 0.0"``) and
 ``--label`` names that variant in the CSV, for the study of why the cost grows with N.
 
@@ -30,14 +32,20 @@ def measure(n: int, dim: int, atom_steps: float, tmp: Path, extra: str = "", rep
     build_s = time.perf_counter() - t0
     if extra:
         deck = dataclasses.replace(deck, setup=deck.setup + "\n" + extra.replace(";", "\n") + "\n")
-    steps = max(20, int(atom_steps / n))
+    steps = max(40, int(atom_steps / n))
+    short = max(4, steps // 10)
     best = None
     for rep in range(repeats):
+        c0 = time.process_time()
+        run_deck(deck, tmp / f"d{dim}n{n}r{rep}s", steps=short, progress=False, comm=None, chunk_steps=short)
+        c1 = time.process_time()
         r = run_deck(deck, tmp / f"d{dim}n{n}r{rep}", steps=steps, progress=False, comm=None, chunk_steps=steps)
-        if best is None or r.wall_time_s < best.wall_time_s:
-            best = r
-    return {"dim": dim, "N": n, "steps": steps, "ns_per_atom_step": 1e9 / best.atom_steps_per_s,
-            "atom_steps_per_s": best.atom_steps_per_s, "deck_build_s": build_s}
+        cpu = (time.process_time() - c1) - (c1 - c0)  # setup cancels: the loop's CPU for steps - short
+        if best is None or cpu < best[0]:
+            best = (cpu, r)
+    cpu, r = best
+    return {"dim": dim, "N": n, "steps": steps, "ns_per_atom_step": cpu / (n * (steps - short)) * 1e9,
+            "wall_ns_per_atom_step": 1e9 / r.atom_steps_per_s, "deck_build_s": build_s}
 
 
 def main(argv=None):

@@ -31,6 +31,8 @@ os.chdir(sys.argv[2]); deck.write(".")
 t3 = time.perf_counter()
 lmp = new_lammps(log="none")
 lmp.commands_string(deck.setup)
+if deck.callback is not None:  # run 0 calls the callback once
+    lmp.set_fix_external_callback(deck.callback.fix_id, lambda *a: None)
 t4 = time.perf_counter()
 lmp.command("run 0 post no")
 t5 = time.perf_counter()

@@ -60,4 +60,4 @@ def test_accuracy_study_tiny(tmp_path):
         assert r["failed"] == "0" and r["states"] == "stable"
         assert float(r["cpu_s_per_sim_s"]) > 0
     assert (tmp_path / "pareto.png").stat().st_size > 1000
-    assert "| stable | noise | rng uniform |" in (tmp_path / "README_table.md").read_text()
+    assert "| stable | noise | rng uniform | 1/1 |" in (tmp_path / "README_table.md").read_text()
