@@ -44,7 +44,10 @@ def measure(n: int, dim: int, atom_steps: float, tmp: Path, extra: str = "", rep
         if best is None or cpu < best[0]:
             best = (cpu, r)
     cpu, r = best
-    return {"dim": dim, "N": n, "steps": steps, "ns_per_atom_step": cpu / (n * (steps - short)) * 1e9,
+    ns = cpu / (n * (steps - short)) * 1e9
+    if ns <= 0:  # runs so short that setup noise dominates (--tiny): the wall-clock figure instead
+        ns = 1e9 / r.atom_steps_per_s
+    return {"dim": dim, "N": n, "steps": steps, "ns_per_atom_step": ns,
             "wall_ns_per_atom_step": 1e9 / r.atom_steps_per_s, "deck_build_s": build_s}
 
 
