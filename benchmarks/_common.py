@@ -20,7 +20,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 RESULTS = HERE / "results"
-for p in (str(REPO / "workflow"), str(REPO / "tests")):
+# EPD_WORKFLOW=<checkout>/workflow measures another version of epd side by side (e.g. before a change)
+for p in (os.environ.get("EPD_WORKFLOW", str(REPO / "workflow")), str(REPO / "tests")):
     if p not in sys.path:
         sys.path.insert(0, p)
 

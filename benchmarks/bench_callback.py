@@ -36,6 +36,41 @@ def variants(deck):
     return out
 
 
+def hot_dispatch_us(deck, calls: int) -> float:
+    """CPU us per ``Dispatcher.dispatch`` called in a tight loop (warm caches; no LAMMPS steps between calls)."""
+    import os
+    import timeit
+
+    from epd.callback import Dispatcher, property_atom_names
+    from epd.lammps_runtime import new_lammps
+
+    cwd = os.getcwd()
+    with tempfile.TemporaryDirectory() as tmp:
+        os.chdir(tmp)
+        try:
+            deck.write(".")
+            lmp = new_lammps(log="none")
+            lmp.commands_string(deck.setup)
+            disp = Dispatcher(lmp, deck.callback.fix_id, deck.callback.handlers, deck.dt_s,
+                              prop_names=property_atom_names(deck.setup))
+            disp.install()
+            lmp.command("run 200 post no")
+            nlocal = int(lmp.extract_global("nlocal"))
+            step = [10**6]
+
+            def call():
+                step[0] += 100
+                disp.dispatch(step[0], nlocal)
+
+            for _ in range(50):
+                call()
+            best = min(timeit.repeat(call, number=calls, repeat=5, timer=time.process_time))
+            lmp.close()
+        finally:
+            os.chdir(cwd)
+    return best / calls * 1e6
+
+
 def main(argv=None):
     ap = C.parser(__doc__)
     ap.add_argument("--scene", default="paper_stable")
@@ -79,13 +114,15 @@ def main(argv=None):
             row["handler_us_per_call"] = cb["handler_s"] / calls * 1e6
             row["ghost_us_per_call"] = cb["ghost_s"] / calls * 1e6
         rows.append(row)
+    rows.append({"case": "hot dispatch (Python only)", "interval": -1, "natoms": off.natoms,
+                 "python_us_per_call": hot_dispatch_us(decks[100], 200 if args.tiny else 3000)})
     C.finish(args.out, "callback", rows, ["case", "natoms", "steps", "atom_steps_per_cpu_s", "ratio_to_off",
                                           "wall_ratio_to_off", "calls",
                                           "us_per_call", "python_us_per_call", "handler_us_per_call",
                                           "ghost_us_per_call"],
              f"callback on vs off: {args.scene}, {steps} steps, best of {reps}, 1 rank")
     fig, ax, path = C.figure(args.out, "callback")
-    ks = [r for r in rows if r["interval"]]
+    ks = [r for r in rows if r["interval"] > 0]
     ax.semilogx([r["interval"] for r in ks], [r["ratio_to_off"] for r in ks], "o-", label="measured")
     ax.axhline(1.0, color="k", lw=0.8)
     ax.plot([10, 100], [0.8, 0.9], "rv", label="goal")

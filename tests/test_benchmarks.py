@@ -45,6 +45,9 @@ def test_benchmark_tiny(name, tmp_path):
     assert rows
     for r in rows:
         for c in cols:
+            if r.get("case", "").startswith("hot dispatch"):  # a row of its own kind (callback)
+                assert float(r["python_us_per_call"]) > 0
+                continue
             v = float(r[c])
             assert math.isfinite(v) and v > 0, (c, r)
     assert (tmp_path / f"{csv_name}.png").stat().st_size > 1000
