@@ -6,8 +6,9 @@ knob (REFERENCE) is compared with runs that change one knob (KNOBS). Outcomes co
 analysis as users call it (``epd analyze DUMP --json``): the final suspension state, packing
 density, psi6, deposit count, primary-bound fraction and t_c. For each knob and state:
 
-- error of each outcome = |mean over seeds - reference mean|, next to the seed-to-seed spread of
-  the reference (standard deviation over seeds): an error below the spread is not measurable
+- error of each outcome = |run - reference run of the same seed|, averaged over seeds (paired:
+  same placement, and the same noise unless the knob changes it), next to the seed-to-seed spread
+  of the reference (standard deviation over seeds): an error below the spread is not measurable
   with this many seeds, i.e. the knob is free at this setting;
 - state agreement: fraction of seeds whose final state equals the reference run's of the same seed;
 - cost: CPU seconds of the whole run (deck build + LAMMPS setup + loop) and wall seconds of the
@@ -262,13 +263,20 @@ def summarise(results: list[dict]) -> list[dict]:
         for k in OUTCOMES:
             m = _mean([r["outcomes"].get(k) for r in ok])
             ref_vals = [r["outcomes"].get(k) for r in ref if r.get("outcomes")]
-            mr, sd = _mean(ref_vals), _std(ref_vals)
+            sd = _std(ref_vals)
             row[f"{k}"] = m
-            if m is not None and mr is not None:
-                row[f"{k}_err"] = abs(m - mr)
+            # paired: each run against the reference run of the same seed (same placement and, unless
+            # the knob changes the noise, the same noise), averaged over seeds
+            diffs = [abs(r["outcomes"][k] - ref_by_seed[r["spec"]["seed"]]["outcomes"][k]) for r in ok
+                     if r["spec"]["seed"] in ref_by_seed and ref_by_seed[r["spec"]["seed"]].get("outcomes")
+                     and r["outcomes"].get(k) is not None
+                     and ref_by_seed[r["spec"]["seed"]]["outcomes"].get(k) is not None]
+            if diffs:
+                err = sum(diffs) / len(diffs)
+                row[f"{k}_err"] = err
                 row[f"{k}_spread"] = sd
                 if sd:
-                    worst = max(worst, abs(m - mr) / sd)
+                    worst = max(worst, err / sd)
         row["worst_err_over_spread"] = worst
         rows.append(row)
     return rows
