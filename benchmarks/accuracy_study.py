@@ -80,10 +80,12 @@ KNOBS = [
     ("integrator", "dem", {"integrator": "dem"}),
     ("profile", "exact ierfc", {"profile": "exact"}),
     ("closure", "equilibrium", {"closure": "equilibrium"}),
+    ("preset", "preset fast", {"preset": "fast"}),
+    ("preset", "preset balanced", {"preset": "balanced"}),
 ]
 #: the reduced study's knobs, in the order they run (the most informative first: a partial study is usable)
 REDUCED_KNOBS = ["4 x the dt limit", "rng uniform", "1000", "2", "1e-2", "dt_safety 1 (the shipped dt)",
-                 "2 x the dt limit", "4 nm"]
+                 "2 x the dt limit", "4 nm", "preset fast", "preset balanced"]
 TINY_KNOBS = {"rng uniform"}
 TINY_STATES = ["stable"]
 
@@ -120,6 +122,12 @@ def scene_dict(state: str, size: str, change: dict, seed: int) -> dict:
     d["numerics"].update(b.get("numerics", {}))
     d["numerics"]["seed"] = seed
     d["numerics"].update(change.get("numerics", {}))
+    if "preset" in change:  # the preset's keys come from the preset, not from REFERENCE or the scene
+        from epd.presets import PRESETS
+
+        for key in PRESETS[change["preset"]]:
+            d["numerics"].pop(key, None)
+        d["numerics"]["preset"] = change["preset"]
     if "integrator" in change:
         d["integrator"] = change["integrator"]
     if "closure" in change:

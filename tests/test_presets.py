@@ -42,9 +42,10 @@ def test_preset_fills_unset_keys_and_explicit_keys_win(name):
 def test_presets_are_ordered_by_resolution_and_valid():
     acc, bal, fast = PRESETS["accurate"], PRESETS["balanced"], PRESETS["fast"]
     assert acc["dt_safety"] <= bal["dt_safety"] <= fast["dt_safety"]
-    assert acc["table_tolerance"] < bal["table_tolerance"] < fast["table_tolerance"]
-    assert acc["state_bins"] > bal["state_bins"] > fast["state_bins"]
-    assert acc["callback_interval"] < bal["callback_interval"] < fast["callback_interval"]
+    assert acc["table_tolerance"] <= bal["table_tolerance"] <= fast["table_tolerance"]
+    assert acc["state_bins"] >= bal["state_bins"] >= fast["state_bins"]
+    assert acc["callback_interval"] <= bal["callback_interval"] <= fast["callback_interval"]
+    assert acc != bal != fast
     for p in PRESETS.values():
         for k, v in p.items():
             SCHEMA["numerics"][k].check(k, v)
@@ -62,5 +63,7 @@ def test_fast_preset_deck_builds_with_fewer_tables(tmp_path):
 
     fast = build_scene_deck(scene_from_dict(_raw(preset="fast")))
     bal = build_scene_deck(scene_from_dict(_raw(preset="balanced")))
-    assert fast.callback.every == 1000 and bal.callback.every == 100
-    assert len(fast.files) < len(bal.files) or sum(map(len, fast.files.values())) < sum(map(len, bal.files.values()))
+    acc = build_scene_deck(scene_from_dict(_raw(preset="accurate")))
+    assert acc.callback.every == 10 and bal.callback.every == fast.callback.every == 100
+    assert acc.dt_s < bal.dt_s
+    assert sum(map(len, fast.files.values())) < sum(map(len, bal.files.values()))

@@ -9,10 +9,11 @@ interval), never the model approximations a scene states itself (``h_min_nm``,
 ``contact_softening``, cutoffs), whose effect on the outcomes the accuracy study reports separately.
 
 PROVISIONAL: the values below are the study's reference (accurate), the settings of the shipped
-paper scenes (balanced) and the coarsest settings the reduced study (benchmarks/accuracy_study.py
---reduced, README "Accuracy and cost") found within the seed-to-seed spread (fast). They will be
-revised when the full study (``accuracy_study.py --full``) has run; see the README for the measured
-errors and costs behind each value.
+paper scenes (balanced), and for fast the coarser table tolerance and state bins that the reduced
+study (benchmarks/accuracy_study.py --reduced, 2 seeds; README "Accuracy and cost") found closest
+to free. Two seeds cannot resolve errors below roughly the seed-to-seed spread, so the values will
+be revised when the full study (``accuracy_study.py --full``, 4 seeds, 300 particles) has run; the
+README gives each preset's measured error and cost.
 """
 
 from __future__ import annotations
@@ -21,10 +22,13 @@ PROVISIONAL = True
 
 #: preset name -> {numerics key: value}
 PRESETS: dict[str, dict[str, object]] = {
-    "accurate": {"dt_safety": 0.5, "table_tolerance": 1e-4, "table_max_points": 200000, "state_bins": 16,
+    # the study's reference: half the stability limit, callback every 10 steps
+    "accurate": {"dt_safety": 0.5, "table_tolerance": 1e-3, "table_max_points": 200000, "state_bins": 8,
                  "callback_interval": 10},
+    # the shipped paper scenes' numerics
     "balanced": {"dt_safety": 1.0, "table_tolerance": 1e-3, "state_bins": 8, "callback_interval": 100},
-    "fast": {"dt_safety": 1.0, "table_tolerance": 1e-2, "state_bins": 2, "callback_interval": 1000},
+    # coarser tables and fewer state bins (cheaper set-up); dt cannot exceed the stability limit
+    "fast": {"dt_safety": 1.0, "table_tolerance": 1e-2, "state_bins": 4, "callback_interval": 100},
 }
 
 NAMES = tuple(PRESETS)
