@@ -179,6 +179,7 @@ class Dispatcher:
         self._dtypes: dict[str, int] = {}
         self._cache: dict[str, np.ndarray] = {}  # views of LAMMPS per-atom arrays, valid while nmax is
         self._nmax = -1
+        self._globals: dict[str, ctypes.c_int] = {}
         self._owner = None  # serial ghost -> owner map (see _ghost_owners)
 
     # -- installation -------------------------------------------------------------------------
@@ -244,7 +245,7 @@ class Dispatcher:
         values inside them. So the views stay valid while nmax does: one query per call instead
         of one pointer query per array.
         """
-        nmax = int(self.lmp.extract_global("nmax", _LAMMPS_INT))
+        nmax = self._global_int("nmax")
         if nmax != self._nmax:
             self._nmax = nmax
             self._cache.clear()
@@ -274,8 +275,25 @@ class Dispatcher:
             view = self._cache["__fext__"] = self.lmp.numpy.darray(ptr, max(self._nmax, 1), 3)
         return view
 
+    def _global_int(self, name: str) -> int:
+        """An int global of LAMMPS (``nmax``, ``nghost``) read through its address, found once.
+
+        ``lammps_extract_global`` returns the address of the variable itself (a member of the Atom
+        class, which lives as long as the instance); ``lmp.extract_global`` costs 3-10 us a call.
+        """
+        c = self._globals.get(name)
+        if c is None:
+            fn = self.lmp.lib["lammps_extract_global"]  # a private function object: own restype
+            fn.argtypes = [ctypes.c_void_p, ctypes.c_char_p]
+            fn.restype = ctypes.c_void_p
+            addr = fn(self.lmp.lmp, name.encode())
+            if not addr or self.lmp.extract_global_datatype(name) != _LAMMPS_INT:
+                return int(self.lmp.extract_global(name, _LAMMPS_INT))
+            c = self._globals[name] = ctypes.c_int.from_address(addr)
+        return c.value
+
     def _nghost(self) -> int:
-        return int(self.lmp.extract_global("nghost", _LAMMPS_INT))
+        return self._global_int("nghost")
 
     def _views(self, nlocal: int):
         nall = nlocal + self._nghost()
