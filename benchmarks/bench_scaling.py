@@ -42,13 +42,31 @@ def measure(n: int, dim: int, atom_steps: float, tmp: Path, extra: str = "", rep
         r = run_deck(deck, tmp / f"d{dim}n{n}r{rep}", steps=steps, progress=False, comm=None, chunk_steps=steps)
         cpu = (time.process_time() - c1) - (c1 - c0)  # setup cancels: the loop's CPU for steps - short
         if best is None or cpu < best[0]:
-            best = (cpu, r)
-    cpu, r = best
+            best = (cpu, r, timing_breakdown(tmp / f"d{dim}n{n}r{rep}" / "log.lammps", n * steps))
+    cpu, r, parts = best
     ns = cpu / (n * (steps - short)) * 1e9
     if ns <= 0:  # runs so short that setup noise dominates (--tiny): the wall-clock figure instead
         ns = 1e9 / r.atom_steps_per_s
     return {"dim": dim, "N": n, "steps": steps, "ns_per_atom_step": ns,
-            "wall_ns_per_atom_step": 1e9 / r.atom_steps_per_s, "deck_build_s": build_s}
+            "wall_ns_per_atom_step": 1e9 / r.atom_steps_per_s, "deck_build_s": build_s, **parts}
+
+
+def timing_breakdown(log: Path, atom_steps: int) -> dict:
+    """LAMMPS's own timer split of the last run in ``log`` (Pair, Neigh, Comm, Modify, Other), wall ns per atom-step."""
+    import re
+
+    try:
+        text = log.read_text()
+    except OSError:
+        return {}
+    last = text.rsplit("MPI task timing breakdown", 1)[-1]
+    out = {}
+    for line in last.splitlines():
+        m = re.match(r"^(Pair|Neigh|Comm|Modify|Other)\s*\|(.*)$", line)
+        if m:
+            avg = m.group(2).split("|")[1].strip()
+            out[f"{m.group(1).lower()}_wall_ns"] = float(avg) / atom_steps * 1e9 if avg else 0.0
+    return out
 
 
 def main(argv=None):
@@ -74,7 +92,7 @@ def main(argv=None):
         r["ratio_to_smallest"] = r["ns_per_atom_step"] / ref["ns_per_atom_step"]
     name = "scaling" if not args.extra else "scaling_" + "".join(c if c.isalnum() else "_" for c in args.label)
     C.finish(args.out, name, rows, ["variant", "dim", "N", "steps", "ns_per_atom_step", "ratio_to_smallest",
-                                    "deck_build_s"],
+                                    "pair_wall_ns", "neigh_wall_ns", "modify_wall_ns", "deck_build_s"],
              f"cost per atom-step vs N, 1 rank ({args.label})")
     fig, ax, path = C.figure(args.out, name)
     for dim in args.dims:
