@@ -47,7 +47,7 @@ def main(argv=None) -> int:
             write_table(rs, man["axes"], args.output)
             print(f"epd.campaign: {args.output}: {len(rs)} runs of campaign {man['campaign']}")
         else:
-            from ..plotting.phase_diagram import plot_phase_diagram  # noqa: PLC0415 - matplotlib only here
+            from ..plotting.phase_diagram import plot_phase_diagram
 
             man = json.loads(Path(args.manifest).read_text())
             fig = man.get("figure") or {}

@@ -15,9 +15,6 @@ from pathlib import Path
 
 from ..cli import UserError
 from ..constants import ZRO2_RADIUS
-from ..physics.dlvo import dlvo_landscape
-from ..physics.electrochem import CathodeConditions, local_state, ph_crossing_time_s
-from ..physics.zeta import ZetaCurve
 
 
 def _default_conditions() -> dict:
@@ -42,6 +39,9 @@ def register(subparsers) -> None:
 
 def physics_summary(out: Path) -> dict:
     """Landscapes and pH profiles of the default conditions; writes figures into ``out``."""
+    from ..physics.dlvo import dlvo_landscape
+    from ..physics.electrochem import CathodeConditions, local_state, ph_crossing_time_s
+    from ..physics.zeta import ZetaCurve
     from ..plotting.ph_profile import plot_ph_profiles
 
     zeta = ZetaCurve.default()

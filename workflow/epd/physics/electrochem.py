@@ -59,8 +59,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import erfc
 
 from ..constants import (
     D_CL,
@@ -97,6 +95,7 @@ __all__ = [
     "closure_equilibrium",
     "conductivity_S_m",
     "local_state",
+    "local_state_from_excess",
     "surface_ph",
     "ph_crossing_time_s",
     "ph_range",
@@ -155,6 +154,8 @@ def ierfc(z):
     ierfc(0) = 1/sqrt(pi); ierfc(z) ~ exp(-z^2)/(2 sqrt(pi) z^2) for large z. Values beyond
     z = 26 (< 1e-297) are returned as 0 exactly, so +inf and huge z give 0 without warnings.
     """
+    from scipy.special import erfc
+
     z = np.asarray(z, dtype=float)
     zc = np.minimum(z, _IERFC_ZMAX)
     val = np.exp(-zc * zc) / _SQRT_PI - zc * erfc(zc)
@@ -471,9 +472,20 @@ def local_state(conditions: CathodeConditions, x_m, t_s) -> LocalState:
     t = _nonneg_array("t_s", t_s)
     x, t = np.broadcast_arrays(x, t)
     c = conditions
-    excess = base_excess(x, t, c.current_density_A_m2, c.D_profile, c.profile)
+    return local_state_from_excess(c, base_excess(x, t, c.current_density_A_m2, c.D_profile, c.profile))
+
+
+def local_state_from_excess(conditions: CathodeConditions, excess_mol_m3) -> LocalState:
+    """Local electrolyte state where the generated-base excess is ``excess_mol_m3`` (mol/m^3, >= 0).
+
+    Everything in :func:`local_state` after the transport step depends on (x, t) only through the
+    excess Delta(x, t): this is that part (closure, Eq. 8, conductivity, E = j/sigma), so that
+    smooth functions of the state can be tabulated once in Delta (epd.physics.state_lookup).
+    """
+    c = conditions
+    excess = np.asarray(excess_mol_m3, dtype=float)
     c_h, c_oh, c_a, c_counter = _closure(c, excess)
-    c_mg = np.full(x.shape, c.mg_mol_m3)
+    c_mg = np.full(excess.shape, c.mg_mol_m3)
     ions = (c_h, c_oh, c_mg, c_a, c_counter)
     kappa = debye_kappa(ions, ION_VALENCES, c.eps_r, c.temperature_K)
     sigma = conductivity_S_m(ions, ION_VALENCES, ION_DIFFUSIVITIES, c.temperature_K)
@@ -505,6 +517,8 @@ def ph_crossing_time_s(conditions: CathodeConditions, target_pH, t_max_s=1000.0)
     The surface pH rises monotonically with t. Returns 0.0 if the surface is already at or above
     ``target_pH`` at t = 0, and None if it is not reached within ``t_max_s``.
     """
+    from scipy.optimize import brentq
+
     target = _finite_number("target_pH", target_pH, "finite pH", lambda v: True)
     t_max = _finite_number("t_max_s", t_max_s, "finite > 0 (s)", lambda v: v > 0.0)
 
