@@ -26,7 +26,6 @@ plot pareto.png (cost vs worst error/spread) and README_table.md (the table for 
 
 from __future__ import annotations
 
-import argparse
 import concurrent.futures as cf
 import dataclasses
 import hashlib
@@ -171,7 +170,7 @@ def run_one(spec: dict, folder: Path) -> dict:
                    build_cpu_s=build_cpu)
     except SimulationError as exc:
         res["error"] = str(exc)
-    except Exception as exc:  # noqa: BLE001 - a refused setting (InputError) is a result too
+    except Exception as exc:
         res["error"] = f"{type(exc).__name__}: {exc}"
     res["cpu_s"] = time.process_time() - c0
     res["wall_s"] = time.perf_counter() - t0

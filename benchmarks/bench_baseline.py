@@ -135,8 +135,7 @@ def baseline_from_deck(deck, positions_m, seed=1):
     e_star = contact.effective_modulus(part["young_GPa"] * 1e9 * num["contact_softening"], part["poisson"])
     gamma = float(mobility.stokes_drag(a, susp["viscosity_Pa_s"]))
     v = float(mobility.drift_velocity(zeta, kappa, a, float(bulk.field_V_m), susp["viscosity_Pa_s"], susp["eps_r"]))
-    cutoff_h = max(num["vdw_cutoff_nm"] * 1e-9, num["edl_cutoff_debye"] / kappa)
-    cutoff_h = min(cutoff_h, num["max_cutoff_nm"] * 1e-9)
+    cutoff_h = float(deck.interaction["cutoff_h_m"])  # the deck's own table reach (the cutoff rule)
     lx, ly = (v * 1e-6 for v in d["domain"]["size_um"][:2])
     return NumpyBD(positions_m, lx, ly, a, zeta, kappa, part["hamaker_J"], num["h_min_nm"] * 1e-9, e_star, gamma, v,
                    deck.dt_s, susp["temperature_K"], susp["eps_r"], cutoff_h, seed)

@@ -6,14 +6,15 @@ numerics.max_cutoff_nm = 100, which the deck warns about), *after*: the cutoff r
 the table reach, the neighbours per particle at the start, and atom-steps/s of the whole run (callback and
 all) and the ratio.
 
-    nice .venv/bin/python benchmarks/bench_cutoff.py [STEPS]
+    nice .venv/bin/python benchmarks/bench_cutoff.py [--steps N] [--tiny] [--out DIR]
 """
 
 from __future__ import annotations
 
-import sys
 import tempfile
 from pathlib import Path
+
+import _common as C
 
 from epd.deck import build_deck
 from epd.run import run_deck
@@ -27,26 +28,33 @@ def _deck(max_cutoff_nm: float | None):
     return build_deck(scene_from_dict(raw))
 
 
-def main(argv):
-    steps = int(argv[0]) if argv else 40000
+def main(argv=None):
+    ap = C.parser(__doc__)
+    ap.add_argument("--steps", type=int, default=40000)
+    args = ap.parse_args(argv)
+    steps, repeats = (200, 1) if args.tiny else (args.steps, 3)
     cases = {"before: tables to 100 nm": _deck(100.0), "after: cutoff rule": _deck(None)}
     best: dict = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for rep in range(3):
+        for rep in range(repeats):
             for i, (label, deck) in enumerate(cases.items()):
                 res = run_deck(deck, Path(tmp) / f"r{i}_{rep}", steps=steps, progress=False, comm=None)
                 if label not in best or res.wall_time_s < best[label].wall_time_s:
                     best[label] = res
-    print(f"paper_flocculated, 300 particles, 2D, {steps} steps (dt {cases['after: cutoff rule'].dt_s:.3g} s), "
-          "1 rank, best of 3, alternating")
-    print(f"{'case':28s} {'h_cut nm':>9s} {'lost kT':>8s} {'atom-steps/s':>13s} {'wall s':>8s}")
-    for label, deck in cases.items():
-        r = best[label]
-        print(f"{label:28s} {deck.table_report['cutoff_h_nm']:9.4g} {deck.table_report['omitted_kT']:8.3g} "
-              f"{r.atom_steps_per_s:13.3e} {r.wall_time_s:8.2f}")
-    a, b = (best[k].atom_steps_per_s for k in cases)
+    a = best["before: tables to 100 nm"].atom_steps_per_s
+    rows = [{"case": label, "cutoff_h_nm": deck.table_report["cutoff_h_nm"],
+             "omitted_kT": deck.table_report["omitted_kT"], "atom_steps_per_s": best[label].atom_steps_per_s,
+             "wall_s": best[label].wall_time_s, "ratio_to_before": best[label].atom_steps_per_s / a}
+            for label, deck in cases.items()]
+    C.finish(args.out, "cutoff", rows, list(rows[0]),
+             f"paper_flocculated, 300 particles, 2D, {steps} steps, 1 rank, best of {repeats}, alternating")
+    fig, ax, path = C.figure(args.out, "cutoff")
+    ax.barh([r["case"] for r in rows], [r["atom_steps_per_s"] for r in rows])
+    ax.set(xlabel="atom-steps / s", title="what the cutoff rule's longer tables cost")
+    C.save(fig, path)
+    b = rows[1]["atom_steps_per_s"]
     print(f"after/before speed: {b / a:.3f} (the longer tables cost {100 * (1 - b / a):.1f} % of the speed)")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

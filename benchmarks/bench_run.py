@@ -14,12 +14,11 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
+import _common as C
 import numpy as np
+from test_run import mini_deck
 
-import _common as C  # noqa: E402  (puts tests/ on sys.path)
-from test_run import mini_deck  # noqa: E402
-
-from epd.run import run_deck  # noqa: E402
+from epd.run import run_deck
 
 
 def _deck(n, steps, every, handlers):

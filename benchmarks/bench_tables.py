@@ -12,8 +12,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 import _common as C
 
 from epd.lammps_runtime import new_lammps

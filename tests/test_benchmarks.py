@@ -27,6 +27,7 @@ CASES = {
     "tables": ("tables", ["n_near", "KiB", "atom_steps_per_s"]),
     "analysis": ("analysis", ["particle_frames_per_s", "tracemalloc_peak_MB"]),
     "run": ("run", ["atom_steps_per_s"]),
+    "cutoff": ("cutoff", ["cutoff_h_nm", "atom_steps_per_s", "ratio_to_before"]),
 }
 
 

@@ -26,7 +26,7 @@ def test_pipeline_runs_and_analyses_a_scene(tmp_path):
     # a second call has nothing to do
     res2 = subprocess.run(["timeout", "-k", "10", "120", *cmd[:-2], "-n", "all"], capture_output=True, text=True)
     assert res2.returncode == 0 and "Nothing to be done" in (res2.stdout + res2.stderr)
-    assert (tmp_path / "benchmarks/simulate/two_particles.tsv").read_text().startswith("s\th:m:s")
+    assert (tmp_path / "logs/benchmarks/simulate/two_particles.tsv").read_text().startswith("s\th:m:s")
 
 
 def test_editing_a_listed_scene_file_reruns_it(tmp_path):

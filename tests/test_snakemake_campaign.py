@@ -115,7 +115,7 @@ def test_aggregate_table_has_one_row_per_run_from_the_runs(done):
     # nothing left half-done; logs and benchmarks per run
     assert not list((done / "results/campaigns/tiny/runs").glob("*/*.partial"))
     assert len(list((done / "logs/campaigns/tiny/run").glob("*.log"))) == 8
-    bench = sorted((done / "benchmarks/campaigns/tiny/run").glob("*.tsv"))
+    bench = sorted((done / "logs/benchmarks/campaigns/tiny/run").glob("*.tsv"))
     assert len(bench) == 8 and bench[0].read_text().startswith("s\th:m:s")
 
 

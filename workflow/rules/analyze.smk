@@ -11,7 +11,7 @@ rule analyze:
     log:
         "logs/analyze/{scene}.log",
     benchmark:
-        "benchmarks/analyze/{scene}.tsv"
+        "logs/benchmarks/analyze/{scene}.tsv"
     threads: 1
     resources:
         runtime=runtime_min("analyze"),

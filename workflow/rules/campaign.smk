@@ -3,7 +3,7 @@
 #   results/campaigns/<c>/runs/<point>/seed<s>_np<n>/       the run folder (appears when it completed)
 #   results/campaigns/<c>/analysis/<point>/seed<s>_np<n>/   epd analyze output
 #   results/campaigns/<c>/table.csv, phase_diagram.png      one row per run; the Fig. 4 style diagram
-#   logs/campaigns/<c>/<rule>/..., benchmarks/campaigns/<c>/<rule>/...
+#   logs/campaigns/<c>/<rule>/..., logs/benchmarks/campaigns/<c>/<rule>/...
 # The logic lives in epd.campaign; these rules only declare files and call it.
 
 localrules:
@@ -43,7 +43,7 @@ rule campaign_run:
     log:
         "logs/campaigns/{campaign}/run/{point}_seed{seed}_np1.log",
     benchmark:
-        "benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np1.tsv"
+        "logs/benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np1.tsv"
     threads: 1
     resources:
         runtime=runtime_min("run"),
@@ -71,7 +71,7 @@ rule campaign_run_mpi:
     log:
         "logs/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.log",
     benchmark:
-        "benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.tsv"
+        "logs/benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.tsv"
     # locally the n ranks occupy n cores; under Slurm the job gets n tasks of one CPU each
     threads: lambda wc: int(wc.np)
     resources:
@@ -101,7 +101,7 @@ rule campaign_analyze:
     log:
         "logs/campaigns/{campaign}/analyze/{point}_{run}.log",
     benchmark:
-        "benchmarks/campaigns/{campaign}/analyze/{point}_{run}.tsv"
+        "logs/benchmarks/campaigns/{campaign}/analyze/{point}_{run}.tsv"
     threads: 1
     resources:
         runtime=runtime_min("analyze"),

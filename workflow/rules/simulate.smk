@@ -13,7 +13,7 @@ rule simulate:
     log:
         "logs/simulate/{scene}.log",
     benchmark:
-        "benchmarks/simulate/{scene}.tsv"
+        "logs/benchmarks/simulate/{scene}.tsv"
     threads: 1
     resources:
         runtime=runtime_min("run"),

@@ -259,7 +259,8 @@ class Driver:
             self.lmp = new_lammps(log=None, comm=self.comm)
             self.lmp.command(f"log {lammps_path(log)} append")
             setup = self.deck.resume_setup(lammps_path(restart[1]))
-        self.lmp.command("variable epd_callback index 1")  # arms the deck's guarded fix external (callback set below)
+        if self.deck.callback is not None:
+            self.lmp.command("variable epd_callback index 1")  # arms the deck's guarded fix external (set below)
         try:
             self.lmp.commands_string(self.resolved(setup))
         except Exception as exc:
