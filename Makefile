@@ -9,7 +9,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= results/default
 
-.PHONY: demo test venv clean-venv bench
+.PHONY: demo test venv clean-venv bench study
 
 venv: $(STAMP)
 
@@ -28,6 +28,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; nice $(BIN)/python $$b || exit 1; done
+
+# the accuracy study's reduced version (README "Accuracy and cost"); the full one: accuracy_study.py --full -j 2
+study: $(STAMP)
+	nice $(BIN)/python benchmarks/accuracy_study.py --reduced
 
 clean-venv:
 	rm -rf $(VENV)
