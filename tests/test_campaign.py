@@ -186,3 +186,15 @@ def test_phase_diagram_draws_every_state_from_rows(tmp_path):
     assert (tmp_path / "d.png").read_bytes()[:4] == b"\x89PNG"
     with pytest.raises(InputError, match="output"):
         plot_phase_diagram(rows, axes, tmp_path / "d.svg")
+
+
+def test_scene_job_failure_is_an_exception_with_the_log(tmp_path):
+    """The campaign_scene rule's failure must be an Exception: a SystemExit hangs a snakemake `run:` job."""
+    from epd.campaign.spec import write_scene_job
+
+    bad = load_campaign("tiny", tiny_spec()).points[0].run_scene(1)
+    bad["numerics"]["not_a_key"] = 1
+    log = tmp_path / "scene.log"
+    with pytest.raises(RuntimeError, match=r"numerics.not_a_key.*\(log .*scene.log\)"):
+        write_scene_job(bad, tmp_path / "s.yaml", log)
+    assert "numerics.not_a_key" in log.read_text() and not (tmp_path / "s.yaml").exists()

@@ -284,7 +284,8 @@ def write_scene_job(scene: dict, path, log, base_dir=None, comments=()) -> None:
         write_point_scene(scene, path, base_dir, comments)
     except InputError as exc:
         Path(log).write_text(f"epd campaign: scene {path}: {exc}\n")
-        raise SystemExit(f"epd campaign: scene {path}: {exc} (log {log})") from None
+        # an Exception (not SystemExit, which hangs a snakemake run: job): snakemake reports it and goes on
+        raise RuntimeError(f"epd campaign: scene {path}: {exc} (log {log})") from None
     Path(log).write_text(f"wrote {path}\n")
 
 
