@@ -50,6 +50,7 @@ def hot_dispatch_us(deck, calls: int) -> float:
         try:
             deck.write(".")
             lmp = new_lammps(log="none")
+            lmp.command("variable epd_callback index 1")  # arm the deck's guarded fix external, as epd run does
             lmp.commands_string(deck.setup)
             disp = Dispatcher(lmp, deck.callback.fix_id, deck.callback.handlers, deck.dt_s,
                               prop_names=property_atom_names(deck.setup))
