@@ -1,5 +1,8 @@
 """Python in the LAMMPS time loop: the fix-external callback of a run (driver side of the deck/run contract).
 
+(Over 400 lines on purpose: the dispatcher's ghost, rewind and chunk-boundary rules and its ctypes fast
+path are one protocol with the run driver; about a third of the file is the documentation of those rules.)
+
 The deck puts ``fix epd_callback all external pf/callback N 1`` in its setup and a
 ``CallbackSpec(fix_id, every, handlers)`` on the deck. :class:`Dispatcher` registers one
 function with ``lmp.set_fix_external_callback``; every N steps LAMMPS calls it at the end of

@@ -1,5 +1,8 @@
 """Scenes: what is simulated, as a strictly validated YAML file.
 
+(Over 400 lines on purpose: SCHEMA, the one source of truth for scene keys, is ~100 lines of declarations,
+and the loader, the strict YAML reader, the Markdown and JSON-schema exports all read it; they stay beside it.)
+
 A scene file is read with ``yaml.safe_load`` and checked against :data:`SCHEMA` (declared here in
 code, the single source of truth; docs/scenes.md is generated from it by
 :func:`scene_reference_markdown` and kept in sync by a test). Every problem raises one

@@ -1,5 +1,8 @@
 """Reading LAMMPS text dumps frame by frame with MDAnalysis (format ``LAMMPSDUMP``).
 
+(Over 400 lines on purpose: the structural scan that finds a corrupt frame, the frame reader and the
+run.json metadata are one reader; MDAnalysis alone drops a truncated frame silently, so they must agree.)
+
 :class:`DumpTrajectory` wraps an MDAnalysis ``Universe`` built from a ``dump custom`` file with
 at least ``id``, ``type`` and coordinates (``x y z``, or scaled/unwrapped forms), and optionally
 ``radius`` (or ``diameter``) and the per-atom state columns of the run-output contract

@@ -1,5 +1,8 @@
 """The chunk driver: a deck runs in ``run C`` chunks, checked after each, with restarts and signals.
 
+(Over 400 lines on purpose: the chunk loop, its after-chunk checks, restarts, the last frame and the
+signal stop all act on one LAMMPS instance and one per-chunk state; split, they would pass that state around.)
+
 :class:`Driver` holds one LAMMPS instance of a run (epd.run.session prepares the folder and records):
 it starts LAMMPS with the deck's setup (file names resolved to absolute paths), runs the chunks, checks
 them, writes restarts and the last dump frame, and turns failures into one-line errors.
