@@ -2,7 +2,6 @@
 # fraction at pH 4, 0.2 mA/cm2, 2 s of current; 80 particles in a 20 x 30 um box (the paper: 300 in
 # 40 x 60), one seed. Boundaries to look for (physics.md): stable below ~0.1 mM, coagulated above 2.7 mM.
 #   .venv/bin/snakemake --profile workflow/profiles/local --configfile config/campaigns/fig4a_local.yaml
-# The fast numerics preset (numerics.preset) needs an epd whose scenes have that key.
 scenes: []
 campaigns:
   fig4a_local:
