@@ -116,6 +116,10 @@ SCHEMA: dict[str, dict[str, Field]] = {
                                "deck header)", "", 1e-12, 1.0),
         "state_bins": F("int", 8, "K: pH bins of the per-particle state (electrolysis); atom types = K x size "
                         "classes", "", 1, 64),
+        "state_merge_tolerance_kT": F("float", 1.0, "neighbouring state bins merge into one while, for every pair of "
+                                      "states, the felt pair (and wall) potential of the merged bin differs from the "
+                                      "unmerged one by at most this at every gap (0: no merging; a flat pH range "
+                                      "gives one bin)", "kT", 0.0, 100.0),
         "callback_interval": F("int", 100, "steps between electrolysis callbacks", "steps", 1, 1000000),
         "seed": F("int", 12345, "random seed (placement, noise)", "", 1, 2**31 - 1),
         "min_gap_nm": F("float", 5.0, "smallest surface gap between initially placed particles", "nm", 0, 1e4),

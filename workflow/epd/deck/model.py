@@ -26,8 +26,9 @@ from ..physics import electrochem, mobility
 from ..physics.zeta import ZetaCurve
 from ..scene import Scene
 from .limits import _time_step
-from .pair_tables import _build_tables, _cutoffs
+from .pair_tables import _build_tables, _cutoff_rule, _cutoffs
 from .placement import _place
+from .state_bins import MergeReport, StateBin, merge_state_bins
 from .wall_tables import _build_wall_tables, _check_wall_dlvo
 
 
@@ -43,16 +44,6 @@ class SizeClass:
     @property
     def group(self) -> str:
         return f"size_{self.index}"
-
-
-@dataclass(frozen=True)
-class StateBin:
-    index: int  # 0-based
-    ph_lo: float
-    ph_hi: float
-    ph: float
-    zeta_V: float  # noqa: N815
-    kappa_per_m: float
 
 
 # ---------------------------------------------------------------------------------------------
@@ -99,6 +90,7 @@ class Model:
     field_max_V_m: float = 0.0  # noqa: N815 - the largest field any particle meets during the run
     pair_cutoff: Cutoff | None = None
     wall_cutoff: Cutoff | None = None
+    bin_merge: MergeReport | None = None  # how the equal state bins were merged (epd.deck.state_bins)
 
     @property
     def wall_dlvo(self) -> bool:
@@ -201,6 +193,7 @@ def build_model(scene: Scene) -> Model:
     duration = data["process"]["duration_s"]
     height_m = U.length_from_lammps(data["domain"]["size_um"][1])  # the domain is given in um
     ranges = [r for e in effects if (r := e.ph_range(cond, duration, height_m)) is not None]
+    make_bin = None
     if ranges:
         lo, hi = min([ph0] + [r[0] for r in ranges]), max([ph0] + [r[1] for r in ranges])
         k = num["state_bins"] if hi - lo > 1e-9 else 1
@@ -214,12 +207,18 @@ def build_model(scene: Scene) -> Model:
         ph_s, kap_s = ph_s[order], kap_s[order]
         centres = 0.5 * (edges[:-1] + edges[1:]) if k > 1 else np.array([ph0])
         kap_c = np.interp(centres, ph_s, kap_s) if ph_s[-1] > ph_s[0] else np.full(k, bulk_kappa)
+
+        def make_bin(ph_lo: float, ph_hi: float) -> StateBin:
+            """The bin spanning [ph_lo, ph_hi] (a merged bin): the state at its centre, as the equal bins."""
+            c = 0.5 * (ph_lo + ph_hi)
+            kap = float(np.interp(c, ph_s, kap_s)) if ph_s[-1] > ph_s[0] else bulk_kappa
+            return StateBin(-1, float(ph_lo), float(ph_hi), float(c), float(zeta_curve(c)), kap)
     else:
         edges = np.array([ph0 - 0.5, ph0 + 0.5])
         centres, kap_c = np.array([ph0]), np.array([bulk_kappa])
     bins = [StateBin(i, float(edges[i]), float(edges[i + 1]), float(centres[i]), float(zeta_curve(centres[i])),
                      float(kap_c[i])) for i in range(len(centres))]
-    bulk_bin = int(np.clip(np.searchsorted(edges, ph0, side="right") - 1, 0, len(bins) - 1))
+    bulk_bin = _bulk_bin(edges, ph0)
     # reference field: |E| = j/sigma of the bulk, or the field an effect imposes
     field_ref = float(bulk.field_V_m)
     for e in effects:
@@ -240,6 +239,8 @@ def build_model(scene: Scene) -> Model:
     model.field_max_V_m = max([field_ref] + [f for e in effects if (f := e.max_field_V_m(model)) is not None])
     if model.wall_dlvo:
         _check_wall_dlvo(model)
+    if make_bin is not None:
+        _merge_bins(model, make_bin)
     _cutoffs(model)
     _time_step(model)
     _build_tables(model)
@@ -258,3 +259,27 @@ def _pair_state(model, ti, tj):
     bi, ci = divmod(ti - 1, S)
     bj, cj = divmod(tj - 1, S)
     return model.bins[bi], model.classes[ci], model.bins[bj], model.classes[cj]
+
+
+# ---------------------------------------------------------------------------------------------
+# state bins
+
+
+def _bulk_bin(edges, ph0) -> int:
+    return int(np.clip(np.searchsorted(edges, ph0, side="right") - 1, 0, len(edges) - 2))
+
+
+def _merge_bins(model: Model, make_bin) -> None:
+    """Merge neighbouring equal bins whose felt potentials agree (epd.deck.state_bins); the callback's edges follow."""
+    tol = model.data["numerics"]["state_merge_tolerance_kT"]
+    pair_cut, wall_cut = _cutoff_rule(model) if model.pair_effects else (None, None)
+    bins, report = merge_state_bins(model.bins, make_bin, [c.radius_m for c in model.classes], model.pair_effects,
+                                    model.medium, tol, pair_cut.h_used_m if pair_cut else None, model.wall,
+                                    wall_cut.h_used_m if wall_cut else None)
+    model.bin_merge = report
+    if len(bins) == len(model.bins):
+        return
+    model.bins = bins
+    # the callback (epd.effects.electrolysis.StateHandler) types particles by these edges
+    model.bin_edges = np.array([b.ph_lo for b in bins] + [bins[-1].ph_hi])
+    model.bulk_bin = _bulk_bin(model.bin_edges, model.data["suspension"]["ph0"])

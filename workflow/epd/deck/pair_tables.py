@@ -11,7 +11,7 @@ from .. import lammps_units as U
 from ..constants import K_B
 from ..contract import TABLE_FILE, TABLE_FILE_FAR
 from ..errors import InputError
-from ..pair_potential import FeltLandscape, cutoff_gap, felt_landscape, pair_potential
+from ..pair_potential import Cutoff, FeltLandscape, cutoff_gap, felt_landscape, pair_potential
 from ..tables import PairSpec, table_file_text, tabulate_pairs
 
 if TYPE_CHECKING:
@@ -41,12 +41,7 @@ def _cutoffs(model: Model) -> None:
         return
     num = model.data["numerics"]
     kT = model.medium.kT
-    tol, cap, hmin = num["cutoff_tolerance_kT"] * kT, num["max_cutoff_nm"] * 1e-9, model.medium.h_min_m
-    types = range(1, model.n_types + 1)
-    model.pair_cutoff = cutoff_gap([model.pair_terms(ti, tj) for ti in types for tj in types if tj >= ti], hmin,
-                                   tol, cap)
-    if model.wall_dlvo:
-        model.wall_cutoff = cutoff_gap([model.wall_terms(t) for t in types], hmin, tol, cap)
+    model.pair_cutoff, model.wall_cutoff = _cutoff_rule(model)
     for what, c in (("pair", model.pair_cutoff), ("electrode wall", model.wall_cutoff)):
         if c is not None and c.capped:
             model.warnings.append(
@@ -54,6 +49,16 @@ def _cutoffs(model: Model) -> None:
                 f"{what} tables where the omitted forces still carry {c.omitted_J / kT:.3g} kT (> "
                 f"numerics.cutoff_tolerance_kT = {num['cutoff_tolerance_kT']:g} kT); the particles feel a potential "
                 f"shifted by up to that much; max_cutoff_nm >= {c.h_wanted_m * 1e9:.5g} nm removes the truncation")
+
+
+def _cutoff_rule(model: Model) -> tuple[Cutoff, Cutoff | None]:
+    """(pair cutoff, wall cutoff or None) of the model's current state bins (the cutoff rule, no warnings)."""
+    num = model.data["numerics"]
+    tol, cap, hmin = num["cutoff_tolerance_kT"] * model.medium.kT, num["max_cutoff_nm"] * 1e-9, model.medium.h_min_m
+    types = range(1, model.n_types + 1)
+    pair = cutoff_gap([model.pair_terms(ti, tj) for ti in types for tj in types if tj >= ti], hmin, tol, cap)
+    wall = cutoff_gap([model.wall_terms(t) for t in types], hmin, tol, cap) if model.wall_dlvo else None
+    return pair, wall
 
 
 def table_range_um(model, ci, cj):
@@ -129,6 +134,8 @@ def _build_tables(model: Model) -> None:
     model.table_report = {"n_tables": len(tables), "points": list(n_levels), "split": use_split,
                           "max_rel_force_error": worst, "force_floor_N": float(U.force_from_lammps(floor)),
                           "tolerance": num["table_tolerance"]}
+    if model.bin_merge is not None:
+        model.table_report["state_bins"] = model.bin_merge.to_dict()
     model.table_report["bytes"] = sum(len(t.encode()) for t in _table_files(model).values())
     _felt_report(model)
 

@@ -267,6 +267,8 @@ def _header(model: Model, resume) -> str:
         lines.append(f"DLVO tables: {r['n_tables']} type pairs x N = {r['points']}, worst relative force error "
                      f"{r['max_rel_force_error']:.2e}; state bins K = {len(model.bins)}, size classes "
                      f"{len(model.classes)}, atom types {model.n_types}")
+    if model.bin_merge is not None and model.bin_merge.requested > 1:
+        lines.append(model.bin_merge.summary())
     if model.wall_tables:
         r = model.wall_report
         lines.append(f"ELECTRODE DLVO: {r['n_tables']} wall tables x N = {r['points']}, worst relative force error "
