@@ -31,8 +31,14 @@ uses (the deck converts to LAMMPS ``micro`` units before calling).
 
 from __future__ import annotations
 
+import functools
+import hashlib
+import json
+import os
+import tempfile
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -64,6 +70,7 @@ class TableSegment:
     energy: np.ndarray  # at the knots
     force: np.ndarray  # at the knots (not divided by r)
     spacing: str = "rsq"
+    rows: str | None = field(default=None, repr=False, compare=False)  # the formatted knot lines (cache)
 
     @property
     def r(self) -> np.ndarray:
@@ -130,6 +137,7 @@ class PairSpec:
     force_floor: float | None = None  # |F| below this counts as absolute error vs the floor
     r_kink: float | None = None  # where F has a kink (e.g. contact + h_min): made a knot of the near segment
     spacing: str = "rsq"  # "rsq": pair_style table; "r": fix wall/table
+    key: str | None = None  # everything force and energy depend on (terms' parameters, states): the cache key
 
 
 def _check_keyword(keyword: str) -> None:
@@ -250,13 +258,16 @@ def measure_error(spec: PairSpec, segments: Sequence[TableSegment], floor: float
 
 
 def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int = 101,
-                   n_max: int = 100_001) -> tuple[list[PairTable], list[int]]:
+                   n_max: int = 100_001, cache: TableCache | None = None) -> tuple[list[PairTable], list[int]]:
     """Tabulate several pairs that share one pair style: a common N per segment level.
 
     Returns the tables and the N of each segment level ([N] or [N_near, N_far]); N grows by
     factors of 1.5 from n_min, then is bisected to within 3 % of the smallest N, until every table meets ``rel_tol`` (worst relative force error
     between knots, |F| floored at each spec's force_floor). Raises InputError naming the
     tolerance when n_max points are not enough.
+
+    With a ``cache`` (:class:`TableCache`) and a ``key`` on every spec, the N found and each table (values and
+    formatted lines) are looked up by content first and stored after they are built.
     """
     if not (0 < rel_tol < 1):
         raise InputError("numerics.table_tolerance", rel_tol, "between 0 and 1 (e.g. 1e-3)")
@@ -274,6 +285,15 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
         if not (0 < s.r_inner < s.r_cut) or (s.r_split is not None and not (s.r_inner < s.r_split < s.r_cut)):
             raise InputError(f"table {s.keyword}: r range", (s.r_inner, s.r_split, s.r_cut), "0 < r_inner < r_split < r_cut")
     floors = [_floor(s) for s in specs]
+    if cache is not None and not all(s.key for s in specs):
+        cache = None
+    descs = [_spec_description(s, fl) for s, fl in zip(specs, floors, strict=True)]
+    search_key = _digest(["search", descs, rel_tol, n_min, n_max, n_levels]) if cache else ""
+    n_cached = cache.get_json(search_key) if cache else None
+    if n_cached is not None:
+        n_level = [int(n) for n in n_cached["n_level"]]
+        return [_cached_table(cache, s, d, fl, n_level) for s, d, fl in zip(specs, descs, floors, strict=True)], \
+            n_level
     parts = [_split_functions(s) for s in specs]
     # Each level's N is found on its own: error of the level with the other level exact.
     n_level = []
@@ -308,12 +328,57 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
             else:
                 n_lo = mid
         n_level.append(n)
-    tables = []
-    for s, p, fl in zip(specs, parts, floors, strict=True):
-        segs = tuple(_segment(r0, r1, ra, n, ff, ee, spacing)
-                     for (r0, r1, ra, ff, ee), n in zip(p, n_level, strict=True))
-        tables.append(PairTable(s.keyword, segs, measure_error(s, segs, fl), fl, s.r_split))
+    tables = [_cached_table(cache, s, d, fl, n_level, p) for s, d, fl, p in zip(specs, descs, floors, parts,
+                                                                                 strict=True)]
+    if cache:
+        cache.put_json(search_key, {"n_level": n_level})
     return tables, n_level
+
+
+def _build_table(spec: PairSpec, floor: float, n_level: Sequence[int], parts=None) -> PairTable:
+    parts = _split_functions(spec) if parts is None else parts
+    segs = tuple(_segment(r0, r1, ra, n, ff, ee, spec.spacing)
+                 for (r0, r1, ra, ff, ee), n in zip(parts, n_level, strict=True))
+    return PairTable(spec.keyword, segs, measure_error(spec, segs, floor), floor, spec.r_split)
+
+
+def _cached_table(cache: TableCache | None, spec: PairSpec, desc, floor: float, n_level: Sequence[int],
+                  parts=None) -> PairTable:
+    """The table of ``spec`` at ``n_level`` points: from the cache when it holds it, else built (and stored)."""
+    if cache is None:
+        return _build_table(spec, floor, n_level, parts)
+    key = _digest(["table", desc, list(n_level)])
+    hit = cache.get_table(key, spec)
+    if hit is not None:
+        return hit
+    table = _build_table(spec, floor, n_level, parts)
+    table = PairTable(table.keyword, tuple(_with_rows(s) for s in table.segments), table.max_rel_force_error,
+                      table.force_floor, table.r_split)
+    cache.put_table(key, table)
+    return table
+
+
+#: how the knot lines of each spacing are written: pair tables %.17g (LAMMPS reads back exactly the doubles that
+#: consistent_force checked), wall tables %.16g
+ROW_FORMAT = {"rsq": "%.17g", "r": "%.16g"}
+
+
+def segment_rows(seg: TableSegment) -> str:
+    """The knot lines ``i r E F`` of a segment, one per line, each ending in a newline.
+
+    Bytes equal to formatting every value with ``ROW_FORMAT[seg.spacing]``; a whole column is formatted at once
+    (``str.__mod__`` mapped over the column: CPython's float formatting is the whole cost, about 1 us a value).
+    """
+    if seg.rows is not None:
+        return seg.rows
+    fmt = ROW_FORMAT[seg.spacing].__mod__
+    cols = (map(str, range(1, seg.n + 1)), map(fmt, seg.r.tolist()), map(fmt, np.asarray(seg.energy).tolist()),
+            map(fmt, np.asarray(seg.force).tolist()))
+    return "\n".join(map(" ".join, zip(*cols, strict=True))) + "\n"
+
+
+def _with_rows(seg: TableSegment) -> TableSegment:
+    return TableSegment(seg.r_inner, seg.r_cut, seg.n, seg.energy, seg.force, seg.spacing, segment_rows(seg))
 
 
 def table_section(keyword: str, seg: TableSegment, comment: str = "") -> str:
@@ -323,9 +388,7 @@ def table_section(keyword: str, seg: TableSegment, comment: str = "") -> str:
         lines += [f"# {c}" for c in comment.splitlines()]
     # %.17g: LAMMPS reads back exactly these doubles (its -dE/dr check sees what consistent_force saw)
     lines += [keyword, f"N {seg.n} RSQ {seg.r_inner:.17g} {seg.r_cut:.17g}", ""]
-    rk = seg.r
-    lines += [f"{i + 1} {r:.17g} {e:.17g} {f:.17g}" for i, (r, e, f) in enumerate(zip(rk, seg.energy, seg.force, strict=True))]
-    return "\n".join(lines) + "\n\n"
+    return "\n".join(lines) + "\n" + segment_rows(seg) + "\n"
 
 
 def table_file_text(tables: Sequence[PairTable], level: int, header: str = "") -> str:
@@ -335,3 +398,115 @@ def table_file_text(tables: Sequence[PairTable], level: int, header: str = "") -
                                  f"worst relative force error (all segments) {t.max_rel_force_error:.3e}")
                    for t in tables)
     return "\n".join(out) + body
+
+
+# ---------------------------------------------------------------------------------------------
+# content-addressed cache of tables
+
+
+#: environment variable naming the epd cache folder (tables go to <it>/tables); "off" disables the cache
+CACHE_ENV = "EPD_CACHE_DIR"
+
+
+@functools.lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """SHA-256 of the epd version and of every module of the package: a cached table is never served to other code."""
+    from . import __version__  # noqa: PLC0415
+
+    h = hashlib.sha256(__version__.encode())
+    root = Path(__file__).resolve().parent
+    for p in sorted(root.rglob("*.py")):
+        h.update(str(p.relative_to(root)).encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()
+
+
+def _digest(obj) -> str:
+    text = json.dumps([code_fingerprint(), obj], sort_keys=True, default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _spec_description(spec: PairSpec, floor: float) -> list:
+    """Everything that determines a spec's table except its keyword and N (floats round-trip exact in JSON)."""
+    return [spec.key, spec.r_inner, spec.r_cut, spec.r_split, floor, spec.r_kink, spec.spacing, CONSISTENCY_MAX_REL]
+
+
+def default_table_cache() -> TableCache | None:
+    """The user's table cache: ``$EPD_CACHE_DIR/tables`` or ``~/.cache/epd/tables``; None when EPD_CACHE_DIR=off."""
+    env = os.environ.get(CACHE_ENV)
+    if env is not None and env.strip().lower() in ("", "off", "none", "0"):
+        return None
+    root = Path(env).expanduser() if env else Path.home() / ".cache" / "epd"
+    return TableCache(root / "tables")
+
+
+class TableCache:
+    """Tables by content (SHA-256 of everything that determines them, see ``tabulate_pairs``) in one folder.
+
+    Safe under concurrent writers: an entry is written to a temporary file in the folder and renamed into
+    place, so a reader sees a whole entry or none. An unreadable entry counts as a miss; a folder that cannot be
+    written only costs the caching (counted in ``write_errors``).
+    """
+
+    def __init__(self, folder):
+        self.folder = Path(folder)
+        self.hits = 0
+        self.misses = 0
+        self.write_errors = 0
+
+    def _path(self, key: str, ext: str) -> Path:
+        return self.folder / key[:2] / f"{key}.{ext}"
+
+    def _write(self, path: Path, data: bytes) -> None:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=path.suffix)
+            try:
+                with os.fdopen(fd, "wb") as fh:
+                    fh.write(data)
+                os.replace(tmp, path)
+            except BaseException:
+                Path(tmp).unlink(missing_ok=True)
+                raise
+        except OSError:
+            self.write_errors += 1
+
+    def get_json(self, key: str):
+        try:
+            out = json.loads(self._path(key, "json").read_text())
+        except (OSError, ValueError):
+            self.misses += 1
+            return None
+        self.hits += 1
+        return out
+
+    def put_json(self, key: str, obj) -> None:
+        self._write(self._path(key, "json"), json.dumps(obj).encode())
+
+    def get_table(self, key: str, spec: PairSpec) -> PairTable | None:
+        try:
+            with np.load(self._path(key, "npz")) as z:
+                segs = tuple(TableSegment(float(z[f"r_inner{i}"]), float(z[f"r_cut{i}"]), int(z[f"n{i}"]),
+                                          np.array(z[f"energy{i}"]), np.array(z[f"force{i}"]), spec.spacing,
+                                          z[f"rows{i}"].tobytes().decode())
+                             for i in range(int(z["levels"])))
+                table = PairTable(spec.keyword, segs, float(z["error"]), float(z["floor"]), spec.r_split)
+        except (OSError, ValueError, KeyError):
+            self.misses += 1
+            return None
+        self.hits += 1
+        return table
+
+    def put_table(self, key: str, table: PairTable) -> None:
+        import io  # noqa: PLC0415
+
+        arrays: dict[str, np.ndarray] = {"levels": np.array(len(table.segments)),
+                                         "error": np.array(table.max_rel_force_error),
+                                         "floor": np.array(table.force_floor)}
+        for i, s in enumerate(table.segments):
+            arrays.update({f"r_inner{i}": np.array(s.r_inner), f"r_cut{i}": np.array(s.r_cut), f"n{i}": np.array(s.n),
+                           f"energy{i}": s.energy, f"force{i}": s.force,
+                           f"rows{i}": np.frombuffer(segment_rows(s).encode(), dtype=np.uint8)})
+        buf = io.BytesIO()
+        np.savez(buf, **arrays)
+        self._write(self._path(key, "npz"), buf.getvalue())

@@ -25,6 +25,7 @@ from ..pair_potential import (
 from ..physics import electrochem, mobility
 from ..physics.zeta import ZetaCurve
 from ..scene import Scene
+from ..tables import TableCache
 from .limits import _time_step
 from .pair_tables import _build_tables, _cutoff_rule, _cutoffs
 from .placement import _place
@@ -90,6 +91,7 @@ class Model:
     field_max_V_m: float = 0.0  # noqa: N815 - the largest field any particle meets during the run
     pair_cutoff: Cutoff | None = None
     wall_cutoff: Cutoff | None = None
+    table_cache: TableCache | None = None  # where tables are looked up by content (epd.tables.TableCache)
     bin_merge: MergeReport | None = None  # how the equal state bins were merged (epd.deck.state_bins)
 
     @property

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -12,7 +13,7 @@ from ..constants import K_B
 from ..contract import TABLE_FILE, TABLE_FILE_FAR
 from ..errors import InputError
 from ..pair_potential import Cutoff, FeltLandscape, cutoff_gap, felt_landscape, pair_potential
-from ..tables import PairSpec, table_file_text, tabulate_pairs
+from ..tables import PairSpec, default_table_cache, table_file_text, tabulate_pairs
 
 if TYPE_CHECKING:
     from .model import Model
@@ -33,6 +34,15 @@ def _pair_functions(model, ti, tj):
         return U.energy_to_lammps(pot.ideal_energy(U.length_from_lammps(np.asarray(r_um, dtype=float)) - a_sum))
 
     return force, energy
+
+
+def pair_key(model, ti, tj) -> str:
+    """What the table of type pair (ti, tj) depends on besides its range and N: pair terms, states, medium."""
+    m = model.medium
+    states = [[(st := model.particle_state(t)).radius_m, st.zeta_V, st.kappa_per_m] for t in (ti, tj)]
+    return json.dumps({"pair_effects": {e.name: dict(e.params) for e in model.pair_effects}, "states": states,
+                       "medium": [m.hamaker_J, m.eps_r, m.temperature_K, m.h_min_m], "units": "micro"},
+                      sort_keys=True, default=repr)
 
 
 def _cutoffs(model: Model) -> None:
@@ -122,9 +132,12 @@ def _build_tables(model: Model) -> None:
             f, e = _pair_functions(model, ti, tj)
             kw = f"DLVO_{ti}_{tj}"
             specs.append(PairSpec(kw, f, e, r_in, r_cut, r_split=r_split if use_split else None, force_floor=floor,
-                                  r_kink=kink))
+                                  r_kink=kink, key=pair_key(model, ti, tj)))
             pairs.append((ti, tj, kw, r_cut, r_split if use_split else None))
-    tables, n_levels = tabulate_pairs(specs, rel_tol=num["table_tolerance"], n_max=num["table_max_points"])
+    if model.table_cache is None:
+        model.table_cache = default_table_cache()
+    tables, n_levels = tabulate_pairs(specs, rel_tol=num["table_tolerance"], n_max=num["table_max_points"],
+                                      cache=model.table_cache)
     model.tables, model.table_n, model.table_pairs = tables, n_levels, pairs
     worst = max(t.max_rel_force_error for t in tables)
     for t in tables:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -11,7 +12,7 @@ from .. import lammps_units as U
 from ..contract import WALL_TABLE_FILE, WALL_TABLE_FILE_FAR
 from ..errors import InputError
 from ..pair_potential import felt_landscape, wall_potential
-from ..tables import PairSpec, tabulate_pairs
+from ..tables import PairSpec, default_table_cache, segment_rows, tabulate_pairs
 from .pair_tables import force_floor_lammps
 
 if TYPE_CHECKING:
@@ -72,6 +73,15 @@ def _wall_functions(model, t):
     return force, energy, force_N, energy_J
 
 
+def _wall_key(model, t) -> str:
+    """What the wall table of atom type t depends on besides its range and N (the tables' cache key)."""
+    m, st, w = model.medium, model.particle_state(t), model.wall_state()
+    return json.dumps({"pair_effects": {e.name: dict(e.params) for e in model.pair_effects}, "wall": [w.zeta_V, w.hamaker_J],
+                       "state": [st.radius_m, st.zeta_V, st.kappa_per_m],
+                       "medium": [m.hamaker_J, m.eps_r, m.temperature_K, m.h_min_m], "units": "micro"},
+                      sort_keys=True, default=repr)
+
+
 def wall_range_um(model, c) -> tuple[float, float, float | None, float]:
     """(y_inner, y_cut, y_split or None, y_kink) in um for size class c (1-based): centre distance from y = 0."""
     num = model.data["numerics"]
@@ -99,9 +109,11 @@ def _build_wall_tables(model: Model) -> None:
     floor = force_floor_lammps(model, fmax)
     split = all(r[2] is not None for r in ranges.values())
     specs = [PairSpec(f"WALL_{t}", funcs[t][0], funcs[t][1], r[0], r[1], r_split=r[2] if split else None,
-                      force_floor=floor, r_kink=r[3], spacing="r") for t, r in ranges.items()]
+                      force_floor=floor, r_kink=r[3], spacing="r", key=_wall_key(model, t)) for t, r in ranges.items()]
+    if model.table_cache is None:
+        model.table_cache = default_table_cache()
     try:
-        tables, n_level = tabulate_pairs(specs, rel_tol=tol, n_max=n_max)
+        tables, n_level = tabulate_pairs(specs, rel_tol=tol, n_max=n_max, cache=model.table_cache)
     except InputError as exc:
         raise InputError(exc.field, exc.value, f"{exc.allowed} (electrode tables; or raise numerics.table_max_points)") \
             from None
@@ -138,9 +150,6 @@ def _wall_table_files(model) -> dict[str, str]:
         for tab in model.wall_tables:
             seg = tab["table"].segments[lev]
             kw = f"WALL_{tab['type']}" + (["_NEAR", "_FAR"][lev] if len(model.wall_n) == 2 else "")
-            out += [kw, f"N {seg.n}", ""]
-            out += [f"{i + 1} {ri:.16g} {ei:.16g} {fi:.16g}"
-                    for i, (ri, ei, fi) in enumerate(zip(seg.r, seg.energy, seg.force, strict=True))]
-            out.append("")
+            out += [kw, f"N {seg.n}", "", segment_rows(seg)[:-1], ""]  # rows: %.16g (tables.ROW_FORMAT)
         files[name] = "\n".join(out) + "\n"
     return files
