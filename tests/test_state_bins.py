@@ -3,8 +3,9 @@ callback uses, and (real LAMMPS) that a merged run applies the unmerged potentia
 
 import numpy as np
 import pytest
-from epd import lammps_units as U
 from lammps_helpers import deck_from, scene_dict, setup_lammps
+
+from epd import lammps_units as U
 
 COAG = scene_dict("paper_coagulated")
 

@@ -6,8 +6,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
-from epd.tables import CACHE_ENV, TableSegment, default_table_cache, segment_rows
 from lammps_helpers import deck_from, scene_dict
+
+from epd.tables import CACHE_ENV, TableSegment, default_table_cache, segment_rows
 
 COAG = scene_dict("paper_coagulated")
 
@@ -68,7 +69,7 @@ def test_cache_folder_default_and_off(tmp_path, monkeypatch):
 
 
 def _build_in(folder: str) -> dict:
-    import os  # noqa: PLC0415
+    import os
 
     os.environ[CACHE_ENV] = folder
     return _tables(deck_from("paper_coagulated"))

@@ -40,12 +40,13 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import yaml
 
 from . import constants as C
 from .errors import InputError, one_line, short
-from .fields import NAME_RE, TEXT_RE, F, Field  # noqa: F401 - re-exported (Field and F are used by SCHEMA)
+from .fields import NAME_RE, TEXT_RE, F, Field
 
 SCENES_DIR = Path(__file__).resolve().parent / "scenes"
 
@@ -124,6 +125,9 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "seed": F("int", 12345, "random seed (placement, noise)", "", 1, 2**31 - 1),
         "min_gap_nm": F("float", 5.0, "smallest surface gap between initially placed particles", "nm", 0, 1e4),
         "neighbor_skin_nm": F("float", 50.0, "neighbor-list skin", "nm", 1, 1e5),
+        "preset": F("choice", None, "numerics preset (epd.presets): defaults for the numerics keys this scene "
+                    "does not set; absent = the defaults above", choices=("fast", "balanced", "accurate"),
+                    nullable=True),
     },
     "outputs": {
         "dump_interval_s": F("float", 0.02, "simulated time between dump frames", "s", 0, 1e4, lo_open=True),
@@ -187,7 +191,7 @@ def _section(path, data, spec: dict[str, Field]) -> dict:
 
 
 def _validate_effects(value, integrator: str) -> list[dict]:
-    from .effects import REGISTRY  # noqa: PLC0415 - effects import scene Fields
+    from .effects import REGISTRY
 
     if value is None:
         value = list(DEFAULT_EFFECTS)
@@ -196,6 +200,7 @@ def _validate_effects(value, integrator: str) -> list[dict]:
     out, seen = [], set()
     for i, item in enumerate(value):
         path = f"effects[{i}]"
+        params: Any
         if isinstance(item, str):
             name, params = item, {}
         elif isinstance(item, dict) and len(item) == 1:
@@ -281,6 +286,9 @@ def _validate(raw: dict, base_dir: Path | None) -> dict:
         irow = {"style": irow}
     doc["integrator"] = _section("integrator", irow, SCHEMA["integrator"])["style"]
     doc["numerics"] = _section("numerics", raw.get("numerics"), SCHEMA["numerics"])
+    from .presets import apply_preset
+
+    doc["numerics"] = apply_preset(_mapping("numerics", raw.get("numerics")), doc["numerics"], SCHEMA["numerics"])
     doc["outputs"] = _section("outputs", raw.get("outputs"), SCHEMA["outputs"])
     doc["effects"] = _validate_effects(raw.get("effects"), doc["integrator"])
 
@@ -298,13 +306,13 @@ def _validate(raw: dict, base_dir: Path | None) -> dict:
 
     # zeta curve path: resolved relative to the scene file and stored absolute (to_dict() reloads)
     if particles["zeta_csv"] != "default":
-        p = Path(particles["zeta_csv"])
-        if not p.is_absolute() and base_dir is not None:
-            p = base_dir / p
-        if not p.is_file():
+        csv_path = Path(particles["zeta_csv"])
+        if not csv_path.is_absolute() and base_dir is not None:
+            csv_path = base_dir / csv_path
+        if not csv_path.is_file():
             raise InputError("particles.zeta_csv", particles["zeta_csv"], "'default' or an existing CSV file")
-        _check_zeta_csv(p, particles["zeta_csv"])
-        particles["zeta_csv"] = str(p.resolve())
+        _check_zeta_csv(csv_path, particles["zeta_csv"])
+        particles["zeta_csv"] = str(csv_path.resolve())
     _check_geometry(doc)
     return doc
 
@@ -446,7 +454,7 @@ class _StrictLoader(yaml.SafeLoader):
     """SafeLoader that refuses duplicate keys (YAML allows them; the second would silently win)."""
 
     def construct_mapping(self, node, deep=False):
-        seen = {}
+        seen: dict[Any, Any] = {}
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=True)
             try:
@@ -502,7 +510,7 @@ def shipped_scenes() -> list[str]:
 
 def scene_reference_markdown() -> str:
     """docs/scenes.md: every scene key with unit, default and allowed range."""
-    from .effects import REGISTRY  # noqa: PLC0415
+    from .effects import REGISTRY
 
     def rows(prefix, spec):
         out = []
@@ -543,3 +551,88 @@ def scene_reference_markdown() -> str:
             lines += head + rows(f"effects.{name}.", cls.parameters)
             lines += [""]
     return "\n".join(lines).rstrip() + "\n"
+
+
+def _field_json_schema(f: Field) -> dict:
+    """The JSON Schema of one :class:`Field` (what :meth:`Field.check` accepts, as far as JSON Schema says it)."""
+
+    def rng(s: dict) -> dict:
+        if f.lo is not None:
+            s["exclusiveMinimum" if f.lo_open else "minimum"] = f.lo
+        if f.hi is not None:
+            s["maximum"] = f.hi
+        return s
+
+    k = f.kind
+    if k == "bool":
+        s = {"type": "boolean"}
+    elif k == "choice":
+        s = {"enum": list(f.choices)}
+    elif k == "name":
+        s = {"type": "string", "pattern": NAME_RE.pattern}
+    elif k == "text":
+        s = {"type": "string", "pattern": TEXT_RE.pattern}
+    elif k == "path_or_default":
+        s = {"type": "string", "minLength": 1}
+    elif k == "float_or_auto":
+        s = {"oneOf": [{"const": "auto"}, rng({"type": "number"})]}
+    elif k == "vector":
+        s = {"type": "array", "items": rng({"type": "number"}), "minItems": min(f.length), "maxItems": max(f.length)}
+    else:
+        s = rng({"type": "integer" if k == "int" else "number"})
+    if f.nullable:
+        s = {"oneOf": [{"type": "null"}, s]}
+    desc = f.doc + (f" [{f.unit}]" if f.unit else "")
+    out = {"description": desc, **s}
+    if f.default is not None:
+        out["default"] = f.default
+    return out
+
+
+def _object_json_schema(spec: dict[str, Field], extra: dict | None = None, required=()) -> dict:
+    props = {k: _field_json_schema(f) for k, f in spec.items()}
+    props.update(extra or {})
+    out = {"type": "object", "properties": props, "additionalProperties": False}
+    if required:
+        out["required"] = list(required)
+    return out
+
+
+def json_schema() -> dict:
+    """The scene schema as JSON Schema (draft 2020-12), generated from :data:`SCHEMA`.
+
+    For editors and for other schemas (the campaign config's axes name scene keys). It says what
+    JSON Schema can say: types, ranges, choices, unknown keys; the cross-key rules (fractions that
+    sum to 1, regions that fit the box, effect requirements) stay in :func:`scene_from_dict`.
+    The committed copy is ``epd/schema/scene.schema.json`` (kept in sync by tests/test_campaign.py).
+    """
+    from .effects import REGISTRY
+
+    effect_items = [{"enum": list(REGISTRY)}]
+    for name, cls in REGISTRY.items():
+        effect_items.append({"type": "object", "properties": {name: _object_json_schema(cls.parameters)},
+                             "required": [name], "additionalProperties": False})
+    vec = {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 3}
+    props = {k: _field_json_schema(f) for k, f in TOP_LEVEL.items()}
+    for sec, spec in SCHEMA.items():
+        if sec == "particles":
+            props[sec] = _object_json_schema(spec, {
+                "size_classes": {"type": "array", "minItems": 1, "maxItems": MAX_SIZE_CLASSES,
+                                 "items": _object_json_schema(SIZE_CLASS, required=tuple(SIZE_CLASS))},
+                "positions_um": {"oneOf": [{"type": "null"}, {"type": "array", "items": vec}],
+                                 "description": "explicit initial positions [x, y(, z)] in um (single size only)"},
+            })
+        elif sec == "domain":
+            props[sec] = _object_json_schema(spec, {"suspension": _object_json_schema(SUSPENSION_REGION),
+                                                    "boundaries": _object_json_schema(BOUNDARIES)})
+        elif sec == "integrator":
+            style = _field_json_schema(spec["style"])
+            props[sec] = {"oneOf": [{k: v for k, v in style.items() if k != "default"},
+                                    _object_json_schema(spec)], "description": style["description"]}
+        else:
+            props[sec] = _object_json_schema(spec)
+    props["effects"] = {"type": "array", "items": {"oneOf": effect_items}, "default": list(DEFAULT_EFFECTS),
+                        "description": "effects to simulate: names or one-key mappings {name: {parameter: value}}"}
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": "epd-scene.schema.json",
+            "title": "epd scene", "type": "object", "properties": props, "required": ["name"],
+            "additionalProperties": False}

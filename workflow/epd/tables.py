@@ -411,7 +411,7 @@ CACHE_ENV = "EPD_CACHE_DIR"
 @functools.lru_cache(maxsize=1)
 def code_fingerprint() -> str:
     """SHA-256 of the epd version and of every module of the package: a cached table is never served to other code."""
-    from . import __version__  # noqa: PLC0415
+    from . import __version__
 
     h = hashlib.sha256(__version__.encode())
     root = Path(__file__).resolve().parent
@@ -498,7 +498,7 @@ class TableCache:
         return table
 
     def put_table(self, key: str, table: PairTable) -> None:
-        import io  # noqa: PLC0415
+        import io
 
         arrays: dict[str, np.ndarray] = {"levels": np.array(len(table.segments)),
                                          "error": np.array(table.max_rel_force_error),
@@ -508,5 +508,5 @@ class TableCache:
                            f"energy{i}": s.energy, f"force{i}": s.force,
                            f"rows{i}": np.frombuffer(segment_rows(s).encode(), dtype=np.uint8)})
         buf = io.BytesIO()
-        np.savez(buf, **arrays)
+        np.savez(buf, **arrays)  # type: ignore[arg-type]  # numpy stubs type **kwds as allow_pickle
         self._write(self._path(key, "npz"), buf.getvalue())

@@ -15,9 +15,7 @@ from pathlib import Path
 
 from ..cli import UserError
 from ..constants import ZRO2_RADIUS
-from ..physics.dlvo import dlvo_landscape
-from ..physics.electrochem import CathodeConditions, local_state, ph_crossing_time_s
-from ..physics.zeta import ZetaCurve
+
 
 def _default_conditions() -> dict:
     """pH0, Mg(OH)2 and current density of the shipped ``default`` scene (the demo's run)."""
@@ -41,6 +39,9 @@ def register(subparsers) -> None:
 
 def physics_summary(out: Path) -> dict:
     """Landscapes and pH profiles of the default conditions; writes figures into ``out``."""
+    from ..physics.dlvo import dlvo_landscape
+    from ..physics.electrochem import CathodeConditions, local_state, ph_crossing_time_s
+    from ..physics.zeta import ZetaCurve
     from ..plotting.ph_profile import plot_ph_profiles
 
     zeta = ZetaCurve.default()
@@ -89,7 +90,6 @@ def run(args) -> int:
     from ..analysis import DepositAnalysis, DumpTrajectory
     from ..plotting.snapshot import plot_snapshots
     from ..run import build_scene_deck, run_deck
-
     from ..scene import load_scene
 
     scene = load_scene("default").to_dict()

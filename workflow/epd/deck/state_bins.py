@@ -28,7 +28,7 @@ class StateBin:
     ph_lo: float
     ph_hi: float
     ph: float
-    zeta_V: float  # noqa: N815
+    zeta_V: float
     kappa_per_m: float
 
 
@@ -38,8 +38,8 @@ class MergeReport:
 
     requested: int
     used: int
-    tolerance_kT: float  # noqa: N815
-    max_felt_difference_kT: float  # noqa: N815 - worst |V_merged - V_original| over pairs, gaps (and the wall)
+    tolerance_kT: float
+    max_felt_difference_kT: float
     groups: tuple[tuple[int, ...], ...]  # original (equal) bins of each used bin
 
     def to_dict(self) -> dict:
@@ -99,7 +99,7 @@ def _wall_rows(orig, rep, rows, radii, effects, medium: Medium, wall: WallState,
 
 
 def merge_state_bins(bins: Sequence[StateBin], make_bin: Callable[[float, float], StateBin], radii: Sequence[float],
-                     effects, medium: Medium, tolerance_kT: float, h_cut_m: float | None,  # noqa: N803
+                     effects, medium: Medium, tolerance_kT: float, h_cut_m: float | None,
                      wall: WallState | None = None, wall_h_cut_m: float | None = None,
                      ) -> tuple[list[StateBin], MergeReport]:
     """Merge runs of neighbouring bins while every felt potential stays within ``tolerance_kT`` (module docstring).

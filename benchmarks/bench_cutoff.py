@@ -6,7 +6,7 @@ numerics.max_cutoff_nm = 100, which the deck warns about), *after*: the cutoff r
 the table reach, the neighbours per particle at the start, and atom-steps/s of the whole run (callback and
 all) and the ratio.
 
-    nice .venv/bin/python tests/benchmarks/bench_cutoff.py [STEPS]
+    nice .venv/bin/python benchmarks/bench_cutoff.py [STEPS]
 """
 
 from __future__ import annotations
