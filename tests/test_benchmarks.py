@@ -1,0 +1,67 @@
+"""Every benchmark runs at its --tiny size and writes a sane CSV and a plot (no timing is asserted).
+
+The benchmarks live in benchmarks/ (run them all with ``make bench``); this keeps them from rotting.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
+sys.path.insert(0, str(BENCH))
+
+from _common import read_csv  # noqa: E402
+
+# benchmark -> (CSV name, columns that must hold finite positive numbers in every row)
+CASES = {
+    "callback": ("callback", ["atom_steps_per_cpu_s", "ratio_to_off"]),
+    "baseline": ("baseline", ["epd_atom_steps_per_s", "numpy_atom_steps_per_s", "speedup"]),
+    "scaling": ("scaling", ["ns_per_atom_step", "ratio_to_smallest"]),
+    "mpi": ("mpi", ["loop_speedup", "end_to_end_speedup"]),
+    "startup": ("startup", ["cli_s"]),
+    "tables": ("tables", ["n_near", "KiB", "atom_steps_per_s"]),
+    "analysis": ("analysis", ["particle_frames_per_s", "tracemalloc_peak_MB"]),
+    "run": ("run", ["atom_steps_per_s"]),
+    "deck_build": ("deck_build", ["build_deck_s", "lammps_read_s", "table_MB"]),
+}
+
+
+def test_every_benchmark_is_listed():
+    found = {p.stem.removeprefix("bench_") for p in BENCH.glob("bench_*.py")}
+    assert found == set(CASES)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_benchmark_tiny(name, tmp_path):
+    csv_name, cols = CASES[name]
+    out = subprocess.run([sys.executable, str(BENCH / f"bench_{name}.py"), "--tiny", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    rows = read_csv(tmp_path / f"{csv_name}.csv")
+    assert rows
+    for r in rows:
+        for c in cols:
+            if r.get("case", "").startswith("hot dispatch"):  # a row of its own kind (callback)
+                assert float(r["python_us_per_call"]) > 0
+                continue
+            v = float(r[c])
+            assert math.isfinite(v) and v > 0, (c, r)
+    assert (tmp_path / f"{csv_name}.png").stat().st_size > 1000
+
+
+def test_accuracy_study_tiny(tmp_path):
+    out = subprocess.run([sys.executable, str(BENCH / "accuracy_study.py"), "--tiny", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    rows = read_csv(tmp_path / "study.csv")
+    assert {r["setting"] for r in rows} == {"reference", "rng uniform"}
+    for r in rows:
+        assert r["failed"] == "0" and r["states"] == "stable"
+        assert float(r["cpu_s_per_sim_s"]) > 0
+    assert (tmp_path / "pareto.png").stat().st_size > 1000
+    assert "| stable | noise | rng uniform | 1/1 |" in (tmp_path / "README_table.md").read_text()
