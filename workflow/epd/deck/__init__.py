@@ -21,7 +21,9 @@ the pair force then costs what a plain tabulated pair costs (no per-pair Python,
 re-tabulation), the per-pair interaction uses *both* particles' states, and K is an explicit accuracy
 knob (the zeta/kappa error is at most half a bin width in pH). The drift charge is not binned: the
 callback sets each particle's q from its exact local mobility and field. Without electrolysis K = 1
-(the bulk state).
+(the bulk state). Neighbouring bins then merge while every felt pair (and wall) potential stays within
+``numerics.state_merge_tolerance_kT`` of the unmerged one (``state_bins``); a flat pH range gives one bin.
+Tables are looked up by content in the user's table cache first (``epd.tables.TableCache``).
 
 Time step
 ---------
@@ -46,8 +48,8 @@ deck warns (header, Deck.warnings, run.json) with the energy lost and the cap th
 is kept (raising it is a cost decision). The header and ``table_report["felt_landscapes"]`` give, per pair of
 state bins, the landscape the particles feel (the tabulated force integrated inward from the cutoff).
 
-Modules: ``model`` (size classes, state bins, the model of a scene), ``pair_tables`` and ``wall_tables``
-(cutoffs, tables, the felt report), ``limits`` (time step), ``placement`` (initial positions, data file),
+Modules: ``model`` (size classes, the model of a scene), ``state_bins`` (bins and their merge), ``pair_tables``
+and ``wall_tables`` (cutoffs, tables, the felt report), ``limits`` (time step), ``placement`` (initial positions, data file),
 ``render`` (DeckContext, header, deck text), ``build`` (Deck, build_deck), ``shipped`` (the repository's decks).
 
 """

@@ -239,10 +239,10 @@ def build_model(scene: Scene) -> Model:
     model.pair_effects = [e for e in effects if type(e).pair_terms is not Effect.pair_terms]
     model.wall = next((w for e in effects if (w := e.wall_state(model)) is not None), None)
     model.field_max_V_m = max([field_ref] + [f for e in effects if (f := e.max_field_V_m(model)) is not None])
-    if model.wall_dlvo:
-        _check_wall_dlvo(model)
     if make_bin is not None:
         _merge_bins(model, make_bin)
+    if model.wall_dlvo:
+        _check_wall_dlvo(model)  # one LAMMPS group per atom type: checked on the merged bins
     _cutoffs(model)
     _time_step(model)
     _build_tables(model)
