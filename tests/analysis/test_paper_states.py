@@ -98,7 +98,11 @@ def test_analysis_and_dynamics_agree_on_every_bond(scene):
     run_json = json.loads((DATA / scene / "run.json").read_text())
     inter = run_json["interaction"]
     assert inter["cutoff_h_m"] is not None and inter["state_bins"]  # a run of the felt-potential code
-    deck = build_deck(scene_from_dict(run_json["scene"]))  # the run's own scene: the same tables
+    # the run's own scene: the same tables (the reference runs predate merged state bins: a scene without the key
+    # ran with every equal bin)
+    rec = run_json["scene"]
+    deck = build_deck(scene_from_dict({**rec, "numerics": {"state_merge_tolerance_kT": 0.0, **rec["numerics"]}}))
+    assert np.allclose([[b.zeta_V, b.kappa_per_m] for b in deck._model.bins], inter["state_bins"], rtol=1e-12)
     assert deck.interaction["cutoff_h_m"] == pytest.approx(inter["cutoff_h_m"], rel=1e-12)
     tr = DumpTrajectory(DATA / scene / "dump.lammpstrj")
     assert "cut at the run's table cutoff" in tr.interaction.to_dict()["potential"]

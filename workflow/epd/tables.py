@@ -27,6 +27,11 @@ same search for N, near/far split and error measure serve both.
 
 Units: the functions passed in and the numbers written are in whatever units the caller
 uses (the deck converts to LAMMPS ``micro`` units before calling).
+
+Cache. When every spec carries a ``key`` (what its functions depend on) and a :class:`TableCache` is
+given, the N search and each table (values and formatted knot lines) are looked up by a SHA-256 of
+everything that determines them (key, range, floor, kink, spacing, N, tolerance, and the epd version
+and source) before they are built, and stored after: a campaign builds each distinct table once.
 """
 
 from __future__ import annotations
