@@ -28,6 +28,7 @@ CASES = {
     "analysis": ("analysis", ["particle_frames_per_s", "tracemalloc_peak_MB"]),
     "run": ("run", ["atom_steps_per_s"]),
     "cutoff": ("cutoff", ["cutoff_h_nm", "atom_steps_per_s", "ratio_to_before"]),
+    "deck_build": ("deck_build", ["build_deck_s", "lammps_read_s", "table_MB"]),
 }
 
 
