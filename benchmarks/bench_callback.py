@@ -42,6 +42,7 @@ def hot_dispatch_us(deck, calls: int) -> float:
     import timeit
 
     from epd.callback import Dispatcher, property_atom_names
+    from epd.contract import ARM_CALLBACK
     from epd.lammps_runtime import new_lammps
 
     cwd = os.getcwd()
@@ -50,7 +51,7 @@ def hot_dispatch_us(deck, calls: int) -> float:
         try:
             deck.write(".")
             lmp = new_lammps(log="none")
-            lmp.command("variable epd_callback index 1")  # arm the deck's guarded fix external, as epd run does
+            lmp.command(ARM_CALLBACK)  # arm the deck's guarded fix external, as epd run does
             lmp.commands_string(deck.setup)
             disp = Dispatcher(lmp, deck.callback.fix_id, deck.callback.handlers, deck.dt_s,
                               prop_names=property_atom_names(deck.setup))

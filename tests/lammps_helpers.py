@@ -6,6 +6,7 @@ import copy
 
 import yaml
 
+from epd.contract import ARM_CALLBACK
 from epd.deck import build_deck
 from epd.lammps_runtime import new_lammps
 from epd.scene import SCENES_DIR, scene_from_dict
@@ -32,7 +33,7 @@ def setup_lammps(deck, folder, monkeypatch):
     deck.write(folder)
     monkeypatch.chdir(folder)
     lmp = new_lammps()
-    lmp.command("variable epd_callback index 1")  # as epd run: arms the deck's guarded fix external
+    lmp.command(ARM_CALLBACK)  # as epd run: arms the deck's guarded fix external
     lmp.commands_string(deck.setup)
     if deck.callback is not None:
         def noop(_lmp, _step, _nlocal, _tag, _x, f):

@@ -22,6 +22,10 @@ RESTART_DIR = "restart"
 
 DUMP_ID = "epd_dump"
 CALLBACK_FIX = "epd_callback"
+# the deck's fix external is guarded by this index variable (default 0: plain `lmp` runs with frozen states);
+# whoever installs the callback defines it as 1 first with ARM_CALLBACK (an index variable is not redefined)
+CALLBACK_SWITCH = "epd_callback"
+ARM_CALLBACK = f"variable {CALLBACK_SWITCH} index 1"
 
 DUMP_COLUMNS = ("id", "type", "x", "y", "z", "radius", "q")
 STATE_COLUMNS = ("d_pH", "d_zeta_V", "d_kappa_per_m")  # per-atom state in SI (fix property/atom names)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import lammps_units as U
-from ..contract import STATE_COLUMNS
+from ..contract import CALLBACK_FIX, CALLBACK_SWITCH, STATE_COLUMNS
 from ..fields import F
 from ..physics import electrochem, mobility
 from ..physics.state_lookup import ParticleStateTable
@@ -48,8 +48,8 @@ class Electrolysis(Effect):
                  f"{m.bins[0].ph_lo:.4f}..{m.bins[-1].ph_hi:.4f} in {len(m.bins)} bins",
                  # guarded so that plain `lmp -in in.lammps` runs: epd run defines the variable as 1 first
                  # (an index variable is not redefined); without it the states stay at their initial values
-                 "variable epd_callback index 0",
-                 f'if "${{epd_callback}} == 1" then "fix epd_callback all external pf/callback {every} 1" '
+                 f"variable {CALLBACK_SWITCH} index 0",
+                 f'if "${{{CALLBACK_SWITCH}}} == 1" then "fix {CALLBACK_FIX} all external pf/callback {every} 1" '
                  "else \"print 'epd: no Python callback (deck not started by epd): particle states (type, charge, "
                  "pH, zeta, kappa) stay frozen at their initial values'\""]
         return self.section("cathode pH model (Python callback)", lines)

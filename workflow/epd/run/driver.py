@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..callback import CallbackError, Dispatcher, property_atom_names
-from ..contract import DUMP_FILE, DUMP_ID, LOG_FILE, RESTART_DIR, RUN_JSON, restart_name
+from ..contract import ARM_CALLBACK, DUMP_FILE, DUMP_ID, LOG_FILE, RESTART_DIR, RUN_JSON, restart_name
 from ..errors import InputError, RunInterrupted, SimulationError, one_line
 from ..lammps_runtime import new_lammps
 from . import record as rec
@@ -263,7 +263,7 @@ class Driver:
             self.lmp.command(f"log {lammps_path(log)} append")
             setup = self.deck.resume_setup(lammps_path(restart[1]))
         if self.deck.callback is not None:
-            self.lmp.command("variable epd_callback index 1")  # arms the deck's guarded fix external (set below)
+            self.lmp.command(ARM_CALLBACK)  # arms the deck's guarded fix external (callback set below)
         try:
             self.lmp.commands_string(self.resolved(setup))
         except Exception as exc:
