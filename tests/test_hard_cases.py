@@ -41,7 +41,7 @@ def test_time_step_ten_times_over_its_limit_is_refused_with_the_limit_and_a_step
     with pytest.raises(InputError) as err:
         _small(0.01, numerics={"dt_s": 10 * limit})
     msg = str(err.value)
-    assert "\n" not in msg and msg.startswith("numerics.dt_s:") and f"<= {limit:.3g} s" in msg
+    assert "\n" not in msg and msg.startswith("numerics.dt_s:") and f"<= {1.8 * limit:.3g} s (1.8 x the limit" in msg
     assert "gamma/k_Hertz" in msg and "try dt_s: 2.7e-07" in msg
 
 
@@ -49,13 +49,14 @@ def test_time_step_ten_times_over_its_limit_is_refused_with_the_limit_and_a_step
 def test_time_step_forced_ten_times_over_its_limit_stops_with_the_clear_error(tmp_path):
     """numerics.allow_unstable_dt: the deck warns (header, run.json); the run stops once contacts form."""
     limit = _small(0.01).dt_limit_s
-    deck = _small(0.5, frames=10, numerics={"dt_s": 10 * limit, "allow_unstable_dt": True})
+    deck = _small(0.5, frames=10, numerics={"dt_s": 10 * limit, "allow_unstable_dt": True, "preset": "fast"})
     assert deck.warnings and "UNSTABLE TIME STEP" in deck.warnings[0] and "# WARNING: UNSTABLE" in deck.text()
     with pytest.raises(SimulationError) as err:
         run_deck(deck, tmp_path / "r", progress=False, comm=None)
     msg = str(err.value)
     assert "\n" not in msg and msg.startswith("scene 'default', step ")
     assert f"time step too large for the stiffest interaction: limit {limit:.3g} s" in msg
+    assert f"dt = {10 * limit:.3g} s (numerics.dt_s {10 * limit:g}, allow_unstable_dt (preset fast)) = 10 x" in msg
     meta = json.loads((tmp_path / "r" / "run.json").read_text())
     assert meta["status"] == "failed" and "UNSTABLE TIME STEP" in meta["warnings"][0]
     failed = meta["failed_at_step"]

@@ -67,3 +67,61 @@ def test_fast_preset_deck_builds_with_fewer_tables(tmp_path):
     assert acc.callback.every == 10 and bal.callback.every == fast.callback.every == 100
     assert acc.dt_s < bal.dt_s
     assert sum(map(len, fast.files.values())) < sum(map(len, bal.files.values()))
+
+
+def test_dt_safety_is_bounded_below_explicit_eulers_stability_limit():
+    scene_from_dict(_raw(dt_safety=1.8))
+    with pytest.raises(InputError) as err:
+        scene_from_dict(_raw(dt_safety=1.9))
+    assert "numerics.dt_safety" in str(err.value) and "1.8" in str(err.value)
+
+
+def test_fast_preset_goes_beyond_the_accuracy_limit_and_says_so():
+    """paper_stable (primary minimum behind a 324 kT barrier): the contact limit binds and is soft, so fast takes
+    1.8x it and balanced 1.4x; the header and Deck.warnings (run.json) say so, naming the preset."""
+    from epd.deck import build_deck
+
+    acc = build_deck(scene_from_dict(_raw(preset="accurate")))
+    limit = acc.dt_limit_s
+    for name, factor in (("fast", 1.8), ("balanced", 1.4)):
+        deck = build_deck(scene_from_dict(_raw(preset=name)))
+        assert deck.dt_limit_s == pytest.approx(limit, rel=1e-3)
+        assert limit < deck.dt_s <= factor * limit and deck.dt_s >= 0.97 * factor * limit
+        w = [w for w in deck.warnings if w.startswith("TIME STEP BEYOND THE ACCURACY LIMIT")]
+        assert len(w) == 1 and f"numerics.dt_safety {factor:g} (preset {name})" in w[0]
+        assert "# WARNING: TIME STEP BEYOND THE ACCURACY LIMIT" in deck.text()
+    assert acc.dt_s <= 0.5 * limit and not acc.warnings
+
+
+def test_explicit_dt_up_to_the_bound_is_accepted_with_the_warning_and_beyond_refused():
+    from epd.deck import build_deck
+
+    limit = build_deck(scene_from_dict(_raw())).dt_limit_s
+    deck = build_deck(scene_from_dict(_raw(dt_s=1.5 * limit)))
+    assert any("TIME STEP BEYOND THE ACCURACY LIMIT" in w and "numerics.dt_s" in w for w in deck.warnings)
+    with pytest.raises(InputError, match="numerics.dt_s"):
+        build_deck(scene_from_dict(_raw(dt_s=1.9 * limit)))
+
+
+def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():
+    """paper_coagulated (no barrier): the contact is loaded by the DLVO attraction and rattles out of its well
+    above gamma/k (tests/test_well_resolution.py), so no preset takes dt beyond it."""
+    from epd.deck import build_deck
+
+    d = load_scene("paper_coagulated").to_dict()
+    base = build_deck(load_scene("paper_coagulated"))
+    for name in ("fast", "balanced"):
+        d["numerics"] = {k: v for k, v in d["numerics"].items() if k != "dt_safety"} | {"preset": name}
+        deck = build_deck(scene_from_dict(d))
+        assert deck.dt_s == base.dt_s == pytest.approx(1.1e-7)
+        assert "capped at 1 x the overdamped contact gamma/k_Hertz limit" in deck.text()
+        assert not any("BEYOND" in w for w in deck.warnings)
+
+
+def test_the_failure_message_names_dt_and_its_origin():
+    from epd.run.diagnosis import diagnose
+
+    msg = diagnose(dt_s=9.8e-7, limit_s=5.457e-7, good=None, initial=None, now=None, box=None, first_chunk=False,
+                   message="Pair distance < table inner cutoff", dt_origin="numerics.dt_safety 1.8 (preset fast)")
+    assert msg.startswith("time step too large for the stiffest interaction: limit 5.46e-07 s, dt = 9.8e-07 s "
+                          "(numerics.dt_safety 1.8 (preset fast)) = 1.8 x the limit; try 2.73e-07 s")

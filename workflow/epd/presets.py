@@ -8,12 +8,21 @@ Presets set only resolution knobs (time-step safety, table tolerance, state bins
 interval), never the model approximations a scene states itself (``h_min_nm``,
 ``contact_softening``, cutoffs), whose effect on the outcomes the accuracy study reports separately.
 
-PROVISIONAL: the values below are the study's reference (accurate), the settings of the shipped
-paper scenes (balanced), and for fast the coarser table tolerance and state bins that the reduced
-study (benchmarks/accuracy_study.py --reduced, 2 seeds; README "Accuracy and cost") found closest
-to free. Two seeds cannot resolve errors below roughly the seed-to-seed spread, so the values will
-be revised when the full study (``accuracy_study.py --full``, 4 seeds, 300 particles) has run; the
-README gives each preset's measured error and cost.
+The time step (``dt_safety``, a multiple of the smallest limit; ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8):
+the limits are accuracy limits (gamma/k is where overdamped explicit Euler stops being oscillation-free; it is
+linearly stable to 2 gamma/k). The reduced study (benchmarks/accuracy_study.py --reduced, 2 seeds; README
+"Accuracy and cost") kept the state and every outcome of the three paper scenes within the spread of the other
+knobs at 2x the limit, and lost paper_stable at 4x ("Pair distance < table inner cutoff"). So fast takes 1.8
+(10 % under 2, a contact deviation still decays by 0.8 per step), balanced 1.4 (between the two settings the
+study kept, 1x and 2x; a deviation decays by 0.4 per step), accurate 0.5 (the study's reference). A dt above
+the limit is announced in the deck header and run.json (``Deck.warnings``), and a run that blows up says dt,
+its limit and the preset in its error.
+
+PROVISIONAL: the other values are the study's reference (accurate), the settings of the shipped paper scenes
+(balanced), and for fast the coarser table tolerance and state bins that the reduced study found closest to
+free. Two seeds cannot resolve errors below roughly the seed-to-seed spread, so the values will be revised
+when the full study (``accuracy_study.py --full``, 4 seeds, 300 particles) has run; the README gives each
+preset's measured error and cost.
 """
 
 from __future__ import annotations
@@ -22,16 +31,27 @@ PROVISIONAL = True
 
 #: preset name -> {numerics key: value}
 PRESETS: dict[str, dict[str, object]] = {
-    # the study's reference: half the stability limit, callback every 10 steps
+    # the study's reference: half the smallest limit, callback every 10 steps
     "accurate": {"dt_safety": 0.5, "table_tolerance": 1e-3, "table_max_points": 200000, "state_bins": 8,
                  "callback_interval": 10},
-    # the shipped paper scenes' numerics
-    "balanced": {"dt_safety": 1.0, "table_tolerance": 1e-3, "state_bins": 8, "callback_interval": 100},
-    # coarser tables and fewer state bins (cheaper set-up); dt cannot exceed the stability limit
-    "fast": {"dt_safety": 1.0, "table_tolerance": 1e-2, "state_bins": 4, "callback_interval": 100},
+    # the shipped paper scenes' tables, bins and callback interval; dt 1.4x the limit
+    "balanced": {"dt_safety": 1.4, "table_tolerance": 1e-3, "state_bins": 8, "callback_interval": 100},
+    # coarser tables and fewer state bins (cheaper set-up), dt 1.8x the limit
+    "fast": {"dt_safety": 1.8, "table_tolerance": 1e-2, "state_bins": 4, "callback_interval": 100},
 }
 
 NAMES = tuple(PRESETS)
+
+
+def dt_origin(numerics: dict) -> str:
+    """Where a deck's dt comes from, for messages: "numerics.dt_safety 1.8 (preset fast)" or "numerics.dt_s 2e-07" ("" without numerics)."""
+    if not numerics:
+        return ""
+    if numerics.get("dt_s", "auto") == "auto":
+        out = f"numerics.dt_safety {numerics['dt_safety']:g}"
+    else:
+        out = f"numerics.dt_s {numerics['dt_s']:g}" + (", allow_unstable_dt" if numerics.get("allow_unstable_dt") else "")
+    return out + (f" (preset {numerics['preset']})" if numerics.get("preset") else "")
 
 
 def apply_preset(explicit: dict, numerics: dict, spec: dict) -> dict:

@@ -103,7 +103,9 @@ SCHEMA: dict[str, dict[str, Field]] = {
                   1e-15, 1e-2),
         "allow_unstable_dt": F("bool", False, "accept a dt_s above the stability limit (for tests of failures: the "
                                "deck header and run.json warn, the run stops with a clear error if it blows up)"),
-        "dt_safety": F("float", 0.5, "fraction of the smallest stability limit that 'auto' uses", "", 0.01, 1.0),
+        "dt_safety": F("float", 0.5, "multiple of the smallest time-step limit that 'auto' uses; above 1 dt exceeds "
+                       "the accuracy (oscillation-free) limit and the deck warns; at most 1.8, below explicit Euler's "
+                       "linear stability bound 2", "", 0.01, 1.8),
         "table_tolerance": F("float", 1e-3, "relative force tolerance of the DLVO tables (where |F| > floor)",
                              "", 1e-7, 0.1),
         "table_max_points": F("int", 20000, "largest number of points per table", "", 100, 200000),

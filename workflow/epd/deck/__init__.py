@@ -31,12 +31,14 @@ At build time dt is checked against the limits of the stiffest interaction (repo
 overdamped contact gamma/k_Hertz and DLVO restoring stiffness gamma/k (only a *restoring* slope,
 -dF/dh > 0, limits the stability of explicit steps; the attractive vdW slope only accelerates a fall
 into contact, where the Hertz limit applies); inertial sqrt(m/k) and 2 m/gamma; with thermal noise
-and DLVO, the well resolution sqrt(2 D dt) <= 1/(10 kappa_max). The Hertz stiffness is taken at the
+and DLVO, the well resolution sqrt(2 D dt) <= 1/(10 kappa_max), where a felt landscape has a barrier or a
+secondary well beyond 0.5 kT (effects/brownian.py ``debye_structure``). The Hertz stiffness is taken at the
 overlap where the Hertz force balances the largest compressive load: the drift/gravity push plus,
 when the primary minimum is reachable (no barrier above 15 kT that the push cannot overcome), the
-deepest DLVO attraction. ``dt_s: auto`` takes ``dt_safety`` x the smallest limit. A larger ``dt_s`` is refused
-with the limit and a suggested step, unless ``numerics.allow_unstable_dt`` (then Deck.warnings, the header and
-run.json say so). The Hertz overlap under that load must stay within numerics.table_inner_overlap / 3 of the
+deepest DLVO attraction. ``dt_s: auto`` takes ``dt_safety`` x the smallest limit (up to ``limits.DT_SAFETY_MAX``
+= 1.8, below explicit Euler's 2 gamma/k; a limit in ``model.dt_hard_limits``, the contact loaded by a reachable
+primary minimum, takes at most 1x); above 1x Deck.warnings, the header and run.json say so. A ``dt_s`` beyond
+that is refused with the limit and a suggested step, unless ``numerics.allow_unstable_dt`` (then they warn). The Hertz overlap under that load must stay within numerics.table_inner_overlap / 3 of the
 contact distance (the tables' reach; for the electrode tables 2 x that of the radius): a contact softened below
 the DLVO attraction is refused at build (naming the softening that works) instead of stopping LAMMPS mid-run
 with "Pair distance < table inner cutoff" the first time two particles coagulate.

@@ -13,6 +13,7 @@ from ..effects.base import Loads
 from ..errors import InputError
 from ..pair_potential import felt_landscape
 from ..physics import contact
+from ..presets import dt_origin
 from .pair_tables import _pair_functions, table_range_um
 from .wall_tables import _wall_functions, wall_range_um
 
@@ -21,6 +22,12 @@ if TYPE_CHECKING:
 
 
 BARRIER_KT = 15.0
+#: Largest multiple of the smallest limit a time step may take (numerics.dt_safety, an explicit dt_s). The limits
+#: are accuracy limits: for a gamma/k limit, overdamped explicit Euler multiplies a contact's deviation by
+#: 1 - dt k/gamma per step, monotone up to 1x, oscillating but decaying below 2x (|1 - 1.8| = 0.8 per step), growing
+#: beyond. 1.8 keeps a 10 % margin under 2 for the stiffness at the largest load; the reduced accuracy study kept
+#: the three paper scenes' outcomes at 2x and lost paper_stable at 4x.
+DT_SAFETY_MAX = 1.8
 
 
 # ---------------------------------------------------------------------------------------------
@@ -52,6 +59,11 @@ def _round_down_2_digits(x: float) -> float:
     """x rounded *down* to two significant digits (a step never rounds above its limit)."""
     e = math.floor(math.log10(x)) - 1
     return math.floor(x / 10.0**e * (1 + 1e-12)) * 10.0**e
+
+
+def _scaled(safety: float, limits: dict[str, float], hard: set) -> dict[str, float]:
+    """Each limit times ``safety``, where a limit in ``hard`` takes at most 1 x itself."""
+    return {k: v * (min(safety, 1.0) if k in hard else safety) for k, v in limits.items()}
 
 
 def _time_step(model: Model) -> None:
@@ -89,25 +101,44 @@ def _time_step(model: Model) -> None:
                 land = felt_landscape(model.felt_pair(t, t), K_B * T)
                 if land.barrier_kT is None or land.barrier_kT <= BARRIER_KT:
                     reachable = True
-    loads = Loads(push, f_att, reachable, f_att_w, wall_reachable)
+    lands: tuple = ()
+    if model.has_tables:  # every pair of atom types (state bins x size classes) can meet, and every type the cathode
+        kT = K_B * T
+        lands = tuple(felt_landscape(model.felt_pair(ti, tj), kT)
+                      for ti in range(1, model.n_types + 1) for tj in range(ti, model.n_types + 1))
+        if model.wall_dlvo:
+            lands += tuple(felt_landscape(model.felt_wall(t), kT) for t in range(1, model.n_types + 1))
+    loads = Loads(push, f_att, reachable, f_att_w, wall_reachable, lands)
     for e in model.effects:
         limits.update(e.dt_limits(model, loads))
     limit = min(limits.values()) if limits else math.inf
+    which = min(limits, key=lambda k: limits[k]) if limits else ""
     dt = num["dt_s"]
+    unstable = False
     if dt == "auto":
         if not math.isfinite(limit):
             dt = 1e-6
             notes.append("no stiff interaction: auto dt = 1e-6 s")
         else:
-            dt = _round_down_2_digits(num["dt_safety"] * limit)
-    elif dt > limit:
-        which = min(limits, key=lambda k: limits[k])
-        suggest = _round_down_2_digits(num["dt_safety"] * limit)
+            dt = _round_down_2_digits(min(_scaled(num["dt_safety"], limits, model.dt_hard_limits).values()))
+            if num["dt_safety"] > 1 and which in model.dt_hard_limits:
+                notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {which} limit: a contact "
+                             "loaded by a reachable DLVO attraction rattles out of its primary minimum above it")
+    elif dt > (cap := min(_scaled(DT_SAFETY_MAX, limits, model.dt_hard_limits).values(), default=math.inf)):
+        suggest = _round_down_2_digits(min(num["dt_safety"], 1.0) * limit)
         if not num["allow_unstable_dt"]:
-            raise InputError("numerics.dt_s", dt, f"<= {limit:.3g} s ({which}); try dt_s: {suggest:g} or 'auto' "
+            raise InputError("numerics.dt_s", dt, f"<= {cap:.3g} s ({cap / limit:.2g} x the limit {limit:.3g} s, "
+                             f"{which}); try dt_s: {suggest:g} or 'auto' "
                              "(or soften contacts with numerics.contact_softening)")
+        unstable = True
         model.warnings.append(f"UNSTABLE TIME STEP (numerics.allow_unstable_dt): dt = {dt:.3g} s is {dt / limit:.3g} x "
                               f"the limit {limit:.3g} s ({which}); expect the run to stop; stable: dt_s {suggest:g}")
+    if not unstable and math.isfinite(limit) and dt > limit:
+        model.warnings.append(
+            f"TIME STEP BEYOND THE ACCURACY LIMIT: dt = {dt:.3g} s is {dt / limit:.3g} x the limit {limit:.3g} s "
+            f"({which}; {dt_origin(num)}): explicit Euler is oscillation-free up to 1x and linearly stable below 2x "
+            "a gamma/k limit; the accuracy study kept the paper scenes' outcomes at 2x (README \"Accuracy and cost\"); "
+            "if the run stops, lower numerics.dt_safety")
     model.dt_s, model.dt_limits = float(dt), limits
     duration = d["process"]["duration_s"]
     model.n_steps = max(1, int(math.ceil(duration / dt - 1e-9)))

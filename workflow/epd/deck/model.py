@@ -77,6 +77,7 @@ class Model:
     dt_s: float = 0.0
     dt_limits: dict = field(default_factory=dict)
     dt_notes: list = field(default_factory=list)
+    dt_hard_limits: set = field(default_factory=set)  # limits numerics.dt_safety > 1 must not exceed
     contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
     wall_overlap_frac: float = 0.0  # Hertz overlap under the largest wall load / radius
     wall_tables: list = field(default_factory=list)  # per type: {"type", "class", "table": PairTable, "y_cut"}

@@ -25,13 +25,16 @@ from ..fields import Field
 @dataclass(frozen=True)
 class Loads:
     """What the deck knows before the limits: the push on a particle (N, the sum of ``max_load_N``), the largest
-    pair and wall attractions (N), and whether the primary minimum at a pair / at the wall is reachable."""
+    pair and wall attractions (N), whether the primary minimum at a pair / at the wall is reachable, and the felt
+    landscapes (``epd.pair_potential.FeltLandscape``) of every pair of atom types and, with electrode DLVO, of every
+    type at the cathode (empty without DLVO tables)."""
 
     push_N: float
     pair_attraction_N: float
     pair_reachable: bool
     wall_attraction_N: float
     wall_reachable: bool
+    landscapes: tuple = ()
 
 
 class Effect:

@@ -5,6 +5,23 @@ from __future__ import annotations
 from .base import Effect
 
 WELL_RESOLUTION = 0.1  # sqrt(2 D dt) <= this / kappa_max: the noise step resolves the DLVO well
+#: Debye-scale structure that needs the well resolution: a barrier (above the lowest energy beyond it) or a
+#: secondary well deeper than this (kT). Below kT/2 a feature changes the Boltzmann weight by < e^0.5 and holds a
+#: particle no longer than free diffusion across it (Kramers: residence ~ exp(depth/kT)); the analysis calls a well
+#: secondary only from 3 kT and a barrier effective from 10 kT (pair_potential), 6-20x above this.
+STRUCTURE_KT = 0.5
+
+
+def debye_structure(land) -> str | None:
+    """What in a felt landscape (``FeltLandscape``) is structure on the Debye scale above ``STRUCTURE_KT``, or None.
+
+    A smooth attraction to a well at contact is not: its depth is resolved by the contact limits (gamma/k)."""
+    floor = min(0.0, land.secondary_minimum_kT if land.secondary_minimum_kT is not None else 0.0)
+    if land.barrier_kT is not None and land.barrier_kT - floor > STRUCTURE_KT:
+        return f"barrier {land.barrier_kT:.3g} kT at {land.barrier_h_m * 1e9:.3g} nm"
+    if land.secondary_minimum_kT is not None and land.secondary_minimum_kT < -STRUCTURE_KT:
+        return f"secondary well {land.secondary_minimum_kT:.3g} kT at {land.secondary_minimum_h_m * 1e9:.3g} nm"
+    return None
 
 
 class Brownian(Effect):
@@ -35,7 +52,14 @@ class Brownian(Effect):
         return self.section("thermal noise", lines)
 
     def dt_limits(self, model, loads) -> dict[str, float]:
+        """The well resolution, where a felt landscape has a barrier or a secondary well (``debye_structure``)."""
         if not model.has_tables:
+            return {}
+        if loads.landscapes and not any(debye_structure(land) for land in loads.landscapes):
+            model.dt_notes.append(
+                f"DLVO well resolution sqrt(2 D dt) <= {WELL_RESOLUTION:g}/kappa not applied: none of the "
+                f"{len(loads.landscapes)} felt landscape{'s' * (len(loads.landscapes) != 1)} has a barrier or a secondary well beyond {STRUCTURE_KT:g} kT "
+                "(the wells at contact are resolved by the contact limits)")
             return {}
         kmax = max(b.kappa_per_m for b in model.bins)
         dmax = max(c.D for c in model.classes)

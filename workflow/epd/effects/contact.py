@@ -113,5 +113,11 @@ class Contact(Effect):
                              f"{200 * inner / OVERLAP_MARGIN:.3g} %); stiffen the contact or raise table_inner_overlap "
                              f"to >= {OVERLAP_MARGIN * model.wall_overlap_frac / 2:.2g}")
         if model.overdamped:
-            return {"overdamped contact gamma/k_Hertz": float(contact.overdamped_dt_limit(gmin, k_c))}
-        return {"inertial contact sqrt(m/k_Hertz)": float(np.sqrt(mmin / k_c))}
+            name, lim = "overdamped contact gamma/k_Hertz", float(contact.overdamped_dt_limit(gmin, k_c))
+        else:
+            name, lim = "inertial contact sqrt(m/k_Hertz)", float(np.sqrt(mmin / k_c))
+        if loads.pair_reachable or loads.wall_reachable:
+            # a contact loaded by a reachable DLVO attraction (held at h_min) rattles out of its primary minimum
+            # above this limit: measured at 1.73x (tests/test_well_resolution.py), most pairs bounced 5-10 nm out
+            model.dt_hard_limits.add(name)
+        return {name: lim}

@@ -33,11 +33,11 @@ def lammps_message(exc: BaseException) -> str:
 
 
 def diagnose(*, dt_s: float, limit_s: float | None, good, initial, now, box, first_chunk: bool,
-             message: str = "") -> str:
+             message: str = "", dt_origin: str = "") -> str:
     """The likely cause of a failure, from the deck's limits, LAMMPS' message and the last good state.
 
-    In this order: a time step over the deck's stability limit (``deck.dt_limit_s`` when the
-    deck provides it); a particle at or behind the cathode wall (LAMMPS' wall error, or lost
+    In this order: a time step over the deck's smallest limit (``deck.dt_limit_s`` when the
+    deck provides it; ``dt_origin`` says which setting chose it, e.g. the preset); a particle at or behind the cathode wall (LAMMPS' wall error, or lost
     particles that were at or heading for y = 0); particles overlapping in the initial
     configuration (failure in the first chunk); otherwise a time step too large for the
     stiffest interaction.
@@ -45,9 +45,11 @@ def diagnose(*, dt_s: float, limit_s: float | None, good, initial, now, box, fir
     dt = dt_s
     limit = limit_s if limit_s is not None and math.isfinite(limit_s) else None
     if limit is not None and dt > limit:
+        origin = f" ({dt_origin})" if dt_origin else ""
         return (
             f"time step too large for the stiffest interaction: limit {limit:.3g} s, "
-            f"dt = {dt:.3g} s; try {0.5 * limit:.3g} s"
+            f"dt = {dt:.3g} s{origin} = {dt / limit:.3g} x the limit; try {0.5 * limit:.3g} s "
+            "(numerics.dt_safety 0.5 or numerics.preset accurate)"
         )
     cathode = (
         "particles rammed into the cathode (y = 0): the field is too strong for the contact "

@@ -39,6 +39,7 @@ from ..callback import CallbackError, Dispatcher, property_atom_names
 from ..contract import ARM_CALLBACK, DUMP_FILE, DUMP_ID, LOG_FILE, RESTART_DIR, RUN_JSON, restart_name
 from ..errors import InputError, RunInterrupted, SimulationError, one_line
 from ..lammps_runtime import new_lammps
+from ..presets import dt_origin
 from . import record as rec
 from .diagnosis import INSTABILITY, diagnose, lammps_message
 from .folder import MIN_FREE_BYTES, RunFolder, free_bytes, lammps_path, resolve_paths, sha256_file
@@ -242,7 +243,8 @@ class Driver:
         except Exception:
             good = initial = now = box = None
         return diagnose(dt_s=self.dt_s, limit_s=float(self.deck.dt_limit_s), good=good, initial=initial,
-                        now=now, box=box, first_chunk=self._good_step == self.first_step, message=message)
+                        now=now, box=box, first_chunk=self._good_step == self.first_step, message=message,
+                        dt_origin=dt_origin((getattr(self.deck.scene, "data", None) or {}).get("numerics") or {}))
 
     def box(self):
         boxlo, boxhi, _xy, _yz, _xz, periodicity, _ = self.lmp.extract_box()
