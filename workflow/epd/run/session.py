@@ -143,7 +143,8 @@ def _run(driver: Driver, restart, stop: int, old: dict) -> RunResult:
     limit = rec.finite_or_none(deck.dt_limit_s)
     seg: dict = {}
     if driver.rank == 0:
-        if limit is not None and driver.dt_s > limit and "UNSTABLE TIME STEP" not in " ".join(deck.warnings):
+        announced = any(w.startswith(("UNSTABLE TIME STEP", "TIME STEP BEYOND")) for w in deck.warnings)
+        if limit is not None and driver.dt_s > limit and not announced:
             print(f"epd run: warning: scene {driver.name!r}: dt = {driver.dt_s:.3g} s is above the stability "
                   f"limit {limit:.3g} s of the stiffest interaction (forced through); watch for a failure",
                   file=sys.stderr)
