@@ -18,7 +18,6 @@ from pathlib import Path
 
 from ..cli import UserError
 from ..errors import InputError
-from ..plotting.common import check_output_file
 from .analyze import _positive, add_dump_options, print_notes, trajectory_from_args
 
 
@@ -177,6 +176,8 @@ def run(args) -> int:
     handlers = {"zeta": _zeta, "ph": _ph, "snapshot": _snapshot, "profiles": _profiles,
                 "timeseries": _timeseries, "animation": _animation}
     try:
+        from ..plotting.common import check_output_file  # matplotlib only when a figure is made
+
         check_output_file(args.output, (".gif",) if args.kind == "animation" else (".png", ".pdf"))
         out = handlers[args.kind](args)
     except InputError as exc:

@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from ..errors import InputError
+from .pchip import Pchip
 
 POTENTIALS_DIR = Path(__file__).resolve().parents[3] / "potentials"
 DEFAULT_ZETA_CSV = POTENTIALS_DIR / "zeta_ZrO2_paper_fig1.csv"
@@ -33,7 +33,7 @@ class ZetaCurve:
     pH: np.ndarray
     zeta_V: np.ndarray
     source: str = "inline"
-    _interp: PchipInterpolator = field(init=False, repr=False, compare=False)
+    _interp: Pchip = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         ph = np.asarray(self.pH, dtype=float)
@@ -46,7 +46,7 @@ class ZetaCurve:
             raise InputError("zeta_curve.zeta_mV", (z * 1e3).tolist(), "finite values within +-300 mV")
         object.__setattr__(self, "pH", ph)
         object.__setattr__(self, "zeta_V", z)
-        object.__setattr__(self, "_interp", PchipInterpolator(ph, z, extrapolate=False))
+        object.__setattr__(self, "_interp", Pchip(ph, z))
 
     @classmethod
     def from_csv(cls, path) -> ZetaCurve:
