@@ -94,3 +94,80 @@ def test_column_formatter_writes_the_per_value_bytes(spacing, fmt):
     expected = "".join(f"{i + 1} {fmt.format(r)} {fmt.format(a)} {fmt.format(b)}\n"
                        for i, (r, a, b) in enumerate(zip(seg.r, e, f, strict=True)))
     assert segment_rows(seg) == expected
+
+
+def _entry_key(i):
+    return f"{i:064x}"
+
+
+def test_cache_cap_evicts_the_least_recently_used_on_write(tmp_path):
+    import os
+    import time
+
+    from epd.tables import TableCache
+
+    cache = TableCache(tmp_path, max_bytes=10_000)
+    blob = {"x": "y" * 1000}  # ~1 kB per entry
+    for i in range(8):
+        cache.put_json(_entry_key(i), blob)
+        p = cache._path(_entry_key(i), "json")
+        os.utime(p, (time.time() - 100 + i, time.time() - 100 + i))  # written in order, a second apart
+    assert len(cache.entries()) == 8 and cache.evicted == 0
+    assert cache.get_json(_entry_key(0)) == blob  # a hit makes the oldest the most recently used
+    for i in range(8, 12):  # 12 kB > 10 kB: evict down to 9 kB
+        cache.put_json(_entry_key(i), blob)
+    names = {p.stem for p, _, _ in cache.entries()}
+    size = sum(b for _, b, _ in cache.entries())
+    assert size <= 10_000 and cache.evicted >= 3
+    assert _entry_key(0) in names and _entry_key(11) in names  # used recently / just written
+    assert _entry_key(1) not in names and _entry_key(2) not in names  # the least recently used went first
+    # a cap of 0 keeps only the entry just written
+    zero = TableCache(tmp_path, max_bytes=0)
+    zero.put_json(_entry_key(99), blob)
+    assert [p.stem for p, _, _ in zero.entries()] == [_entry_key(99)]
+
+
+def test_deck_builds_under_a_small_cap_stay_under_it_and_stay_byte_identical(tmp_path, monkeypatch):
+    monkeypatch.setenv(CACHE_ENV, "off")
+    reference = deck_from("paper_coagulated")
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv("EPD_CACHE_MAX_MB", "0.05")  # 52 kB: less than one deck's tables
+    first = deck_from("paper_coagulated")
+    c = first._model.table_cache
+    assert c.max_bytes == int(0.05 * 2**20) and c.evicted >= 1
+    assert sum(b for _, b, _ in c.entries()) <= c.max_bytes + max(b for _, b, _ in c.entries())
+    assert _tables(first) == _tables(reference) and first.text() == reference.text()
+    second = deck_from("paper_coagulated")  # partly evicted: rebuilt where missing, the same bytes
+    assert _tables(second) == _tables(reference)
+
+
+def test_epd_cache_info_and_clear_through_the_cli(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, CACHE_ENV: str(tmp_path), "EPD_CACHE_MAX_MB": "500"}
+
+    def epd(*args, **extra):
+        return subprocess.run([sys.executable, "-m", "epd.cli", *args], capture_output=True, text=True,
+                              env={**env, **extra})
+
+    assert epd("deck", "two_particles", "-o", str(tmp_path / "deck")).returncode == 0
+    tables = tmp_path / "tables"
+    n = len([p for p in tables.rglob("*") if p.is_file()])
+    mb = sum(p.stat().st_size for p in tables.rglob("*") if p.is_file()) / 2**20
+    assert n >= 2
+    foreign = tables / "notes.txt"  # not an entry: clear must leave it
+    foreign.write_text("mine")
+    out = epd("cache", "info")
+    assert out.returncode == 0
+    assert out.stdout.splitlines() == [f"folder: {tables}",
+                                       f"entries: {n}, {mb:.1f} MB of 500 MB (EPD_CACHE_MAX_MB; least recently used "
+                                       "evicted on write)"]
+    out = epd("cache", "clear")
+    assert out.returncode == 0 and out.stdout.strip() == f"{tables}: removed {n} entries, {mb:.1f} MB"
+    assert [p for p in tables.rglob("*") if p.is_file()] == [foreign]
+    assert "entries: 0, 0.0 MB" in epd("cache", "info").stdout
+    bad = epd("cache", "info", EPD_CACHE_MAX_MB="-3")
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "EPD_CACHE_MAX_MB" in bad.stderr
+    assert epd("cache", "info", **{CACHE_ENV: "off"}).stdout.startswith("table cache off")

@@ -29,6 +29,7 @@ COMMANDS = [
     "analyze",
     "figure",
     "demo",
+    "cache",
 ]
 
 

@@ -36,11 +36,15 @@ and source) before they are built, and stored after: a campaign builds each dist
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
+import math
 import os
+import re
 import tempfile
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -436,13 +440,40 @@ def _spec_description(spec: PairSpec, floor: float) -> list:
     return [spec.key, spec.r_inner, spec.r_cut, spec.r_split, floor, spec.r_kink, spec.spacing, CONSISTENCY_MAX_REL]
 
 
-def default_table_cache() -> TableCache | None:
-    """The user's table cache: ``$EPD_CACHE_DIR/tables`` or ``~/.cache/epd/tables``; None when EPD_CACHE_DIR=off."""
+#: environment variable capping the cache's size (MB, default CACHE_MAX_MB_DEFAULT; least recently used evicted)
+CACHE_MAX_ENV = "EPD_CACHE_MAX_MB"
+CACHE_MAX_MB_DEFAULT = 1000.0
+_ENTRY = re.compile(r"[0-9a-f]{64}\.(npz|json)")
+_STALE_TMP_S = 3600.0  # a temporary file this old is a writer's leftover (killed mid-write), not one in progress
+
+
+def cache_max_bytes() -> int:
+    """The size cap from ``EPD_CACHE_MAX_MB`` (a number >= 0; 0 keeps nothing), in bytes."""
+    env = os.environ.get(CACHE_MAX_ENV)
+    if env is None or not env.strip():
+        return int(CACHE_MAX_MB_DEFAULT * 2**20)
+    try:
+        mb = float(env)
+    except ValueError:
+        mb = math.nan
+    if not (math.isfinite(mb) and mb >= 0):
+        raise InputError(CACHE_MAX_ENV, env, "a size in MB >= 0 (e.g. 1000)")
+    return int(mb * 2**20)
+
+
+def table_cache_folder() -> Path | None:
+    """``$EPD_CACHE_DIR/tables`` or ``~/.cache/epd/tables``; None when EPD_CACHE_DIR=off."""
     env = os.environ.get(CACHE_ENV)
     if env is not None and env.strip().lower() in ("", "off", "none", "0"):
         return None
     root = Path(env).expanduser() if env else Path.home() / ".cache" / "epd"
-    return TableCache(root / "tables")
+    return root / "tables"
+
+
+def default_table_cache() -> TableCache | None:
+    """The user's table cache (``table_cache_folder``, capped by ``EPD_CACHE_MAX_MB``); None when it is off."""
+    folder = table_cache_folder()
+    return None if folder is None else TableCache(folder, max_bytes=cache_max_bytes())
 
 
 class TableCache:
@@ -451,13 +482,87 @@ class TableCache:
     Safe under concurrent writers: an entry is written to a temporary file in the folder and renamed into
     place, so a reader sees a whole entry or none. An unreadable entry counts as a miss; a folder that cannot be
     written only costs the caching (counted in ``write_errors``).
+
+    Size: at most ``max_bytes`` (None: unbounded). A hit touches the entry's mtime, so mtime orders entries by
+    last use; a write that takes the folder over the cap evicts the least recently used entries (never the one
+    just written) down to 90 % of it. Only files named like entries (and writers' temporary files older than an
+    hour) are ever deleted, whatever folder EPD_CACHE_DIR names.
     """
 
-    def __init__(self, folder):
+    def __init__(self, folder, max_bytes: int | None = None):
         self.folder = Path(folder)
+        self.max_bytes = max_bytes
         self.hits = 0
         self.misses = 0
         self.write_errors = 0
+        self.evicted = 0
+        self._size: int | None = None  # bytes in the folder: scanned at the first write, then counted
+
+    def entries(self) -> list[tuple[Path, int, float]]:
+        """(path, bytes, mtime) of every entry, least recently used first."""
+        out = []
+        with contextlib.suppress(OSError):
+            for sub in os.scandir(self.folder):
+                if not (sub.is_dir(follow_symlinks=False) and len(sub.name) == 2):
+                    continue
+                with contextlib.suppress(OSError):
+                    for e in os.scandir(sub.path):
+                        if _ENTRY.fullmatch(e.name) and e.is_file(follow_symlinks=False):
+                            with contextlib.suppress(OSError):
+                                st = e.stat(follow_symlinks=False)
+                                out.append((Path(e.path), st.st_size, st.st_mtime))
+        return sorted(out, key=lambda t: t[2])
+
+    def clear(self) -> tuple[int, int]:
+        """Delete every entry (and writers' stale temporary files, and the emptied subfolders): (files, bytes)."""
+        n = size = 0
+        for path, nbytes, _ in self.entries():
+            with contextlib.suppress(OSError):
+                path.unlink()
+                n, size = n + 1, size + nbytes
+        self._remove_stale_tmp(0.0)
+        with contextlib.suppress(OSError):
+            for sub in os.scandir(self.folder):
+                if sub.is_dir(follow_symlinks=False) and len(sub.name) == 2:
+                    with contextlib.suppress(OSError):
+                        os.rmdir(sub.path)  # only if empty
+        self._size = 0
+        return n, size
+
+    def _remove_stale_tmp(self, age_s: float) -> None:
+        now = time.time()
+        for tmp in self.folder.glob("??/.tmp-*"):
+            with contextlib.suppress(OSError):
+                if now - tmp.stat().st_mtime >= age_s:
+                    tmp.unlink()
+
+    def _touch(self, path: Path) -> None:
+        with contextlib.suppress(OSError):
+            os.utime(path)
+
+    def _enforce_cap(self, written: Path, nbytes: int) -> None:
+        if self.max_bytes is None:
+            return
+        if self._size is None:
+            self._size = sum(b for _, b, _ in self.entries())
+        else:
+            self._size += nbytes
+        if self._size <= self.max_bytes:
+            return
+        entries = self.entries()  # rescan: other processes write here too
+        total = sum(b for _, b, _ in entries)
+        goal = int(0.9 * self.max_bytes)
+        for path, b, _ in entries:
+            if total <= goal:
+                break
+            if path == written:
+                continue
+            with contextlib.suppress(OSError):
+                path.unlink()
+                self.evicted += 1
+            total -= b
+        self._remove_stale_tmp(_STALE_TMP_S)
+        self._size = total
 
     def _path(self, key: str, ext: str) -> Path:
         return self.folder / key[:2] / f"{key}.{ext}"
@@ -475,22 +580,27 @@ class TableCache:
                 raise
         except OSError:
             self.write_errors += 1
+            return
+        self._enforce_cap(path, len(data))
 
     def get_json(self, key: str):
         try:
-            out = json.loads(self._path(key, "json").read_text())
+            path = self._path(key, "json")
+            out = json.loads(path.read_text())
         except (OSError, ValueError):
             self.misses += 1
             return None
         self.hits += 1
+        self._touch(path)
         return out
 
     def put_json(self, key: str, obj) -> None:
         self._write(self._path(key, "json"), json.dumps(obj).encode())
 
     def get_table(self, key: str, spec: PairSpec) -> PairTable | None:
+        path = self._path(key, "npz")
         try:
-            with np.load(self._path(key, "npz")) as z:
+            with np.load(path) as z:
                 segs = tuple(TableSegment(float(z[f"r_inner{i}"]), float(z[f"r_cut{i}"]), int(z[f"n{i}"]),
                                           np.array(z[f"energy{i}"]), np.array(z[f"force{i}"]), spec.spacing,
                                           z[f"rows{i}"].tobytes().decode())
@@ -500,6 +610,7 @@ class TableCache:
             self.misses += 1
             return None
         self.hits += 1
+        self._touch(path)
         return table
 
     def put_table(self, key: str, table: PairTable) -> None:
