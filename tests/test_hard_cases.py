@@ -89,7 +89,7 @@ def test_kappa_a_1000(tmp_path):
           f"{rep['bytes'] / 1e6:.2f} MB, worst force error {rep['max_rel_force_error']:.2e}")
     assert 950 < ka < 1050
     assert max(rep["points"]) < 5000 and rep["bytes"] < 5e6 and rep["max_rel_force_error"] <= 1e-3
-    assert 5e-10 < deck.dt_s < 2e-9  # contact (gamma/k) and well-resolution limits, 1.7e-9 s each
+    assert 2e-10 < deck.dt_s < 1e-9  # the cluster contact limit gamma/(3k), a third of the 1.7e-9 s pair limit
     res = run_deck(deck, tmp_path / "r", progress=False, comm=None)
     _assert_clean(tmp_path / "r", res)
 

@@ -105,7 +105,8 @@ def test_explicit_dt_up_to_the_bound_is_accepted_with_the_warning_and_beyond_ref
 
 def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():
     """paper_coagulated (no barrier): the contact is loaded by the DLVO attraction and rattles out of its well
-    above gamma/k (tests/test_well_resolution.py), so no preset takes dt beyond it."""
+    above the pair's gamma/k (tests/test_well_resolution.py), a close-packed cluster above a third of it
+    (tests/test_contact_network.py), so no preset takes dt beyond the cluster limit."""
     from epd.deck import build_deck
 
     d = load_scene("paper_coagulated").to_dict()
@@ -113,8 +114,8 @@ def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():
     for name in ("fast", "balanced"):
         d["numerics"] = {k: v for k, v in d["numerics"].items() if k != "dt_safety"} | {"preset": name}
         deck = build_deck(scene_from_dict(d))
-        assert deck.dt_s == base.dt_s == pytest.approx(1.1e-7)
-        assert "capped at 1 x the overdamped contact gamma/k_Hertz limit" in deck.text()
+        assert deck.dt_s == base.dt_s == pytest.approx(3.8e-8)
+        assert "capped at 1 x the overdamped contact cluster 2 gamma/(6 k_Hertz) limit" in deck.text()
         assert not any("BEYOND" in w for w in deck.warnings)
 
 

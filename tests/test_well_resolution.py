@@ -2,7 +2,8 @@
 
 paper_coagulated's pair (8 mM Mg(OH)2, 1/kappa 1.95 nm, a = 420 nm): no barrier, no secondary well, the deepest
 well (-204 kT) at contact. Its deck used to run at the well resolution sqrt(2 D dt) <= 0.1/kappa (dt 3.6e-8 s);
-without it the contact limit gamma/k_Hertz binds (1.157e-7 s, dt 1.1e-7 s). Real LAMMPS, the deck's own tables
+without it the contact limit binds: for isolated pairs gamma/k_Hertz (1.157e-7 s), for close-packed clusters a third
+of it (dt 3.8e-8 s; tests/test_contact_network.py). Real LAMMPS, the deck's own tables
 and contact: PAIRS independent pairs (6 um apart, beyond the 537 nm cutoff) start at a gap of GAP0_NM and diffuse
 and attract until they touch. The capture times at the old dt, the new dt and the fast preset's (2.0e-7 s, 1.73x
 the contact limit) must agree: mean capture time within 3 standard errors of the difference and 20 %, and the
@@ -128,20 +129,24 @@ def test_paper_scenes_keep_the_well_resolution_only_where_the_landscape_has_stru
     else:
         assert f"#   {key} not applied: none of the 1 felt landscape has a barrier or a secondary well " \
                f"beyond 0.5 kT" in header
-        assert deck.dt_s == pytest.approx(1.1e-7) and deck.dt_limit_s == pytest.approx(1.157e-7, rel=1e-3)
+        # the contact limit of a close-packed cluster binds (tests/test_contact_network.py): gamma/(3 k_Hertz)
+        assert deck.dt_s == pytest.approx(3.8e-8) and deck.dt_limit_s == pytest.approx(1.157e-7 / 3, rel=1e-3)
 
 
 @pytest.mark.lammps
 def test_capture_of_coagulating_pairs_is_the_same_at_the_contact_limit(tmp_path):
-    """Old dt (3.6e-8 s, the well resolution) vs the new (1.1e-7 s, the contact limit): capture-time distributions
+    """Old dt (3.6e-8 s, the well resolution) vs the pair contact limit (1.1e-7 s): capture-time distributions
     within a KS distance of 0.15 (the 1 % critical value for 256 + 256 samples is 0.144), median within 20 %, every
     pair in contact at the end. At 2.0e-7 s (1.73x the contact limit, allowed only with allow_unstable_dt because a
     reachable primary minimum makes that limit hard) pairs rattle out of contact: why dt_safety > 1 stops there."""
     ref = build_deck(_scene(dt_s=3.6e-8))
-    new = build_deck(_scene(dt_safety=1.0))
-    assert "DLVO well resolution sqrt(2 D dt) <= 0.1/kappa" not in new.dt_limits
+    auto = build_deck(_scene(dt_safety=1.0))
+    assert "DLVO well resolution sqrt(2 D dt) <= 0.1/kappa" not in auto.dt_limits
+    assert auto.dt_s == pytest.approx(3.8e-8)  # the cluster limit gamma/(3 k_Hertz) binds (test_contact_network.py)
+    assert build_deck(_scene(preset="fast")).dt_s == auto.dt_s  # the hard contact limit caps dt_safety 1.8
+    # isolated pairs are stable up to the pair limit gamma/k_Hertz: 1.1e-7 s must capture like 3.6e-8 s
+    new = build_deck(_scene(dt_s=1.1e-7, allow_unstable_dt=True))
     assert new.dt_s == pytest.approx(1.1e-7) and ref.dt_s == pytest.approx(3.6e-8)
-    assert build_deck(_scene(preset="fast")).dt_s == new.dt_s  # the hard contact limit caps dt_safety 1.8
     t_ref, c_ref = capture(ref, tmp_path / "ref")
     t_new, c_new = capture(new, tmp_path / "new")
     ks = _survival_distance(t_ref, t_new)

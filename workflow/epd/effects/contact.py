@@ -112,11 +112,19 @@ class Contact(Effect):
                              f"reach (2 x numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = "
                              f"{200 * inner / OVERLAP_MARGIN:.3g} %); stiffen the contact or raise table_inner_overlap "
                              f"to >= {OVERLAP_MARGIN * model.wall_overlap_frac / 2:.2g}")
-        if model.overdamped:
+        bonded = loads.pair_reachable or loads.wall_reachable
+        if model.overdamped and bonded:
+            # clusters in the primary minimum: every contact carries the DLVO attraction held at h_min, so the
+            # stiffest mode is the close-packed cluster's, not the pair's (measured: 100 particles at 8 mM blow up
+            # at 0.95 x gamma/k within 3 ms; tests/test_contact_network.py)
+            dim = d["domain"]["dimension"]
+            name = f"overdamped contact cluster 2 gamma/({contact.LATTICE_STIFFNESS_EIGENVALUE[dim]:g} k_Hertz)"
+            lim = float(contact.overdamped_lattice_dt_limit(gmin, k_c, dim))
+        elif model.overdamped:
             name, lim = "overdamped contact gamma/k_Hertz", float(contact.overdamped_dt_limit(gmin, k_c))
         else:
             name, lim = "inertial contact sqrt(m/k_Hertz)", float(np.sqrt(mmin / k_c))
-        if loads.pair_reachable or loads.wall_reachable:
+        if bonded:
             # a contact loaded by a reachable DLVO attraction (held at h_min) rattles out of its primary minimum
             # above this limit: measured at 1.73x (tests/test_well_resolution.py), most pairs bounced 5-10 nm out
             model.dt_hard_limits.add(name)

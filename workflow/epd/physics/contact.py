@@ -56,6 +56,22 @@ def overdamped_dt_limit(gamma, stiffness):
     return np.asarray(gamma, dtype=float) / np.asarray(stiffness, dtype=float)
 
 
+#: largest eigenvalue of the central-force stiffness matrix of a close-packed lattice of springs k, in units of k:
+#: 2D triangular lattice 6 (zone-boundary M point), 3D fcc 8 (X point); a single pair has 2 (relative coordinate)
+LATTICE_STIFFNESS_EIGENVALUE = {2: 6.0, 3: 8.0}
+
+
+def overdamped_lattice_dt_limit(gamma, stiffness, dimension: int):
+    """Euler stability limit (s) of an overdamped close-packed cluster of contacts of stiffness k (N/m).
+
+    x_{n+1} = x_n - dt/gamma K x_n is stable for dt < 2 gamma / lambda_max(K). A bonded pair has lambda_max = 2k, so
+    its bound is gamma/k (:func:`overdamped_dt_limit`); a close-packed cluster, every contact loaded the same, has
+    lambda_max = 6k in 2D (triangular) and 8k in 3D (fcc), so dt < gamma/(3k) and gamma/(4k).
+    """
+    lam = LATTICE_STIFFNESS_EIGENVALUE[int(dimension)]
+    return 2.0 * np.asarray(gamma, dtype=float) / (lam * np.asarray(stiffness, dtype=float))
+
+
 def inertial_dt_limits(mass, stiffness, gamma):
     """Inertial step limits (s): (sqrt(m/k), the oscillator limit; 2m/gamma, explicit drag stability)."""
     m = np.asarray(mass, dtype=float)
