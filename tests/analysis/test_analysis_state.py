@@ -9,7 +9,7 @@ import pytest
 from analysis_synthetic import A, dla, dump_2d, hex_deposit, write_run_json
 
 from epd.analysis import CoagulationTime, DepositAnalysis, DumpTrajectory, StateCriteria, SuspensionState
-from epd.analysis.state import coagulation_time
+from epd.analysis.state import coagulation_time, resolve_state
 from epd.errors import InputError
 
 LX, LY = 40 * A * 1.0, 120 * A
@@ -62,6 +62,8 @@ def test_stable(tmp_path):
     assert fin["regime_dlvo"] == "stable"
     assert abs(fin["packing_density"] - 0.9069) < 0.002 and fin["psi6"] > 0.99
     assert a.t_c_s is None
+    # the synthetic deposit is in contact (primary bonds), but a determined zone state is never replaced
+    assert fin["deposit_state"] == "coagulated" and fin["state_resolved"] == "stable" and fin["state_source"] == "zone"
 
 
 def test_flocculated(tmp_path):
@@ -124,3 +126,30 @@ def test_criteria():
         StateCriteria(coagulated_fraction=1.5)
     assert coagulation_time([0, 1, 2], [0.1, 0.2, 0.3], 0.5) == (None, None)
     assert coagulation_time([0, 1, 2], [0.7, 0.8, 0.9], 0.5) == (0.0, 0)
+
+
+@pytest.mark.parametrize("debye, gap, state, f_primary, f_secondary", [
+    (38e-9, 60e-9, "stable", 0.0, 0.0),  # gaps outside every well: the pairs repelled each other
+    (10e-9, 60e-9, "flocculated", 0.0, 1.0),  # the secondary-minimum gap, as the flocs above
+    (2.7e-9, 0.0, "coagulated", 1.0, 0.0),  # primary contacts
+])
+def test_state_of_a_deposit_with_nothing_ahead(tmp_path, debye, gap, state, f_primary, f_secondary):
+    """Every particle deposited: the zone is empty (undetermined); the deposit's bonds give its state."""
+    p, lx = hex_deposit(20, 8, gap=gap)
+    folder = tmp_path / state
+    folder.mkdir()
+    write_run_json(folder, dt_s=1e-5, debye_length_m=debye)
+    path = dump_2d(folder / "dump.lammpstrj", [(0, p, A, None)], lx, LY)
+    fin = DepositAnalysis(path).run().final
+    assert fin["deposit_count"] == 160 and fin["n_zone"] == 0
+    assert fin["state"] == "undetermined" and fin["f_primary"] is None  # unchanged: the zone's state
+    assert fin["deposit_state"] == state, fin
+    assert fin["deposit_f_primary"] == f_primary and fin["deposit_f_secondary"] == f_secondary
+    assert fin["state_resolved"] == state and fin["state_source"] == "deposit"
+
+
+def test_resolve_state():
+    assert resolve_state("flocculated", "coagulated") == ("flocculated", "zone")
+    assert resolve_state("unknown", "unknown") == ("unknown", "zone")
+    assert resolve_state("undetermined", "stable") == ("stable", "deposit")
+    assert resolve_state("undetermined", "undetermined") == ("undetermined", None)

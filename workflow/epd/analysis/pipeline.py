@@ -5,7 +5,9 @@
 frame read once, intermediate results shared) and assembles:
 
 - ``rows``: one dict per frame with at least ``time_s``, ``packing_density``, ``psi6``
-  (None in 3D, where ``q6`` is given), ``deposit_count`` and ``state`` (see :data:`FRAME_KEYS`);
+  (None in 3D, where ``q6`` is given), ``deposit_count`` and ``state`` (see :data:`FRAME_KEYS`;
+  ``deposit_state`` and ``state_resolved`` judge the deposit once the zone ahead is empty, see
+  :mod:`.state`);
   the same quantities as numpy arrays (n_frames,) on ``results`` (``results.packing_density``,
   ``results.psi6``, ``results.state``, ...); ``frames`` and ``times`` are MDAnalysis' arrays;
 - ``final``: the dict of the last analysed frame; ``t_c_s``: the coagulation time or None;
@@ -50,6 +52,7 @@ FRAME_KEYS = (
     "order_local_mean", "coordination_mean", "state", "f_primary", "f_secondary", "f_bound", "n_zone",
     "regime_dlvo", "n_clusters", "largest_cluster", "mean_cluster_size", "fraction_in_clusters",
     "n_primary_bonds", "n_secondary_bonds", "fractal_dimension", "fractal_dimension_ensemble",
+    "deposit_state", "deposit_f_primary", "deposit_f_secondary", "state_resolved", "state_source",
 )
 
 
@@ -155,6 +158,7 @@ class DepositAnalysis(AnalysisGroup):
         r.psi6, r.q6 = (nan, o.order) if three_d else (o.order, nan)
         r.order_local_mean, r.coordination_mean = o.order_local_mean, o.coordination_mean
         r.state, r.regime_dlvo = s.state, s.regime_dlvo
+        r.deposit_state, r.state_resolved, r.state_source = s.deposit_state, s.state_resolved, s.state_source
         r.f_primary, r.f_secondary, r.f_bound, r.n_zone = s.f_primary, s.f_secondary, s.f_bound, s.n_zone
         r.n_clusters, r.largest_cluster, r.mean_cluster_size = c.n_clusters, c.largest, c.mean_size
         r.fraction_in_clusters, r.fractal_dimension = c.fraction_in_clusters, c.fractal_dimension
@@ -191,6 +195,9 @@ class DepositAnalysis(AnalysisGroup):
                 "n_secondary_bonds": int(c.n_secondary_bonds[k]) if dlvo[k] else None,
                 "fractal_dimension": _clean(c.fractal_dimension[k]),
                 "fractal_dimension_ensemble": _clean(c.fractal_dimension_ensemble[k]),
+                "deposit_state": s.deposit_state[k], "deposit_f_primary": _clean(s.deposit_f_primary[k]),
+                "deposit_f_secondary": _clean(s.deposit_f_secondary[k]),
+                "state_resolved": s.state_resolved[k], "state_source": s.state_source[k],
             })
         self.rows = rows
 

@@ -24,6 +24,17 @@ Criteria (:class:`StateCriteria`, thresholds stated here and in the docs):
 
 Without a cathode (no deposit) the zone is every particle.
 
+The deposit's state (``deposit_state``): the same criteria applied to the particles of the
+deposit (:func:`~epd.analysis.deposit.find_deposit`), with the same bonds (the felt potential of
+each particle's state bin, to any particle). Once every particle has deposited the zone is empty
+and its state ``undetermined``; the deposit then still shows what the paper's Fig. 3 shows: pairs
+that repelled each other keep gaps outside every well (stable), flocs keep their secondary-minimum
+gaps (flocculated), coagulated clusters keep their primary contacts (coagulated). The deposit is
+not the zone: its pairs are pressed together by the field, so a deposit state is reported as such
+and never replaces a determined zone state. ``state_resolved`` is the zone's state where it is
+determined, else the deposit's; ``state_source`` says which ("zone", "deposit" or None when
+neither is determined).
+
 The coagulation transition time t_c is the time at which f_primary in the zone first reaches
 the same threshold (0.5), linearly interpolated between the last frame below it and the first
 frame at or above it (the first frame's time if it is already there); None if never reached.
@@ -111,6 +122,15 @@ def coagulation_time(times, fractions, threshold: float):
     return (float(tc) if np.isfinite(tc) else None), k
 
 
+def resolve_state(zone_state: str, deposit_state: str):
+    """(state, source): the zone's state where determined, else the deposit's (see the module docstring)."""
+    if zone_state != "undetermined":
+        return zone_state, "zone"
+    if deposit_state not in ("undetermined", "unknown"):
+        return deposit_state, "deposit"
+    return "undetermined", None
+
+
 class SuspensionState(FrameAnalysis):
     """The state of the suspension ahead of the deposit per frame, and t_c.
 
@@ -118,9 +138,11 @@ class SuspensionState(FrameAnalysis):
     ``settings`` (:class:`DepositSettings`), ``zone_thickness_m`` (None = all non-deposit particles).
 
     Results per frame: ``state`` (list of str, one of STATES), ``f_primary``, ``f_secondary``,
-    ``f_bound``, ``n_zone``, ``regime_dlvo`` (list of str or None). Scalars: ``t_c_s`` (s or None),
-    ``t_c_step`` (interpolated step or None), ``t_c_frame`` (the first frame at/above the threshold),
-    ``threshold`` (= criteria.coagulated_fraction).
+    ``f_bound``, ``n_zone``, ``regime_dlvo`` (list of str or None); the deposit's ``deposit_state``,
+    ``deposit_f_primary``, ``deposit_f_secondary``, ``n_deposit`` (the same criteria over the
+    deposit's particles) and ``state_resolved``/``state_source`` (:func:`resolve_state`).
+    Scalars: ``t_c_s`` (s or None), ``t_c_step`` (interpolated step or None), ``t_c_frame`` (the
+    first frame at/above the threshold), ``threshold`` (= criteria.coagulated_fraction).
     """
 
     def __init__(self, trajectory, classifier: BondClassifier | None = None, criteria: StateCriteria | None = None,
@@ -136,6 +158,7 @@ class SuspensionState(FrameAnalysis):
 
     def _prepare(self):
         self._rows, self._states, self._regimes = [], [], []
+        self._dep_rows, self._dep_states, self._resolved = [], [], []
 
     def _single_frame(self):
         f = self._frame
@@ -144,8 +167,14 @@ class SuspensionState(FrameAnalysis):
         fb = fp + fs if n else float("nan")
         self._rows.append((fp, fs, fb, n))
         known = dlvo_known(f, self.classifier)
-        self._states.append(self.criteria.classify(fp, fs, n) if known else "unknown")
+        state = self.criteria.classify(fp, fs, n) if known else "unknown"
+        self._states.append(state)
         self._regimes.append(self.classifier.regime(f, mask) if known else None)
+        dp, ds, nd = bound_fractions(f, self.classifier, find_deposit(f, self.settings).mask)
+        self._dep_rows.append((dp, ds, nd))
+        dep_state = self.criteria.classify(dp, ds, nd) if known else "unknown"
+        self._dep_states.append(dep_state)
+        self._resolved.append(resolve_state(state, dep_state))
 
     def _conclude(self):
         a = np.array(self._rows, dtype=float).reshape(-1, 4)
@@ -154,6 +183,11 @@ class SuspensionState(FrameAnalysis):
         r.n_zone = a[:, 3].astype(int)
         r.state = np.asarray(self._states, dtype=object)
         r.regime_dlvo = np.asarray(self._regimes, dtype=object)
+        d = np.array(self._dep_rows, dtype=float).reshape(-1, 3)
+        r.deposit_f_primary, r.deposit_f_secondary, r.n_deposit = d[:, 0], d[:, 1], d[:, 2].astype(int)
+        r.deposit_state = np.asarray(self._dep_states, dtype=object)
+        r.state_resolved = np.asarray([x[0] for x in self._resolved], dtype=object)
+        r.state_source = np.asarray([x[1] for x in self._resolved], dtype=object)
         r.threshold = self.criteria.coagulated_fraction
         r.t_c_s, r.t_c_frame = coagulation_time(r.time_s, r.f_primary, r.threshold)
         step_c, _ = coagulation_time(r.step.astype(float), r.f_primary, r.threshold)
@@ -201,4 +235,4 @@ class CoagulationTime(FrameAnalysis):
 
 
 __all__ = ["SuspensionState", "CoagulationTime", "StateCriteria", "STATES", "zone_mask", "bound_fractions",
-           "coagulation_time"]
+           "coagulation_time", "resolve_state"]
