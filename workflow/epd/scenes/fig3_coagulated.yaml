@@ -1,0 +1,27 @@
+# Fig. 3c of the paper (coagulated state), one of three deposits grown at EQUAL FIELD (see fig3_stable.yaml for why).
+# Conditions: pH 4, Mg(OH)2 8 mmol/l (the paper's coagulated range, Fig. 4a > 2.7 mM; as paper_coagulated),
+# 20 mA/cm^2 (12.5x the paper's largest current: here only the handle that sets the bulk field E0 = j/sigma =
+# 491 V/m, drift 11.7 um/s, as in fig3_stable and fig3_flocculated; under the paper closure the surface pH rises
+# only to 4.45 in 1.5 s), 1.5 s, 300 particles in 40 x 60 um at area fraction 0.3.
+# Felt landscape (tables as LAMMPS applies them, cutoff rule 0.05 kT): no barrier and no secondary well in any bin,
+# the deepest well at contact (-209 kT in the bulk, -314 kT at the cathode, where the counter-ions screen to
+# 1/kappa 1.3 nm): coagulated in the primary minimum; the suspension gels within ~0.1 s (t_c ~ 0.01 s) and the
+# network is drawn onto the cathode (the paper's DLA clusters accumulating into "a loose colloid network").
+# Numerics: h_min 2 nm and softening 1e-5 as the paper scenes; table_inner_overlap 0.03 (the Hertz overlap in the
+# -314 kT well under its 2.8e-10 N load is 0.67 % of the contact distance); dt_safety 0.5 because a bonded pair's
+# relative coordinate has twice a particle's mobility: at 0.95-1.0 x the contact limit gamma/k (1.07e-7 s) runs
+# fail with "Pair distance < table inner cutoff" within 3 ms; 0.5 x ran clean. With the DLVO-well limit kept (no
+# barrier to resolve here) dt would be 0.5 x 1.7e-8 s; after dropping it (numerics branch) dt = 5.3e-8 s, 28 M steps.
+name: fig3_coagulated
+description: Paper Fig. 3c, coagulated (pH 4, Mg(OH)2 8 mM, 20 mA/cm2 = bulk field 491 V/m, 1.5 s)
+particles: {count: 300}
+suspension: {ph0: 4.0, mg_mM: 8.0}
+process: {current_density_mA_cm2: 20.0, duration_s: 1.5}
+domain:
+  dimension: 2
+  size_um: [40.0, 60.0]
+  suspension: {y_min_um: 1.0, fraction: 0.3}
+effects: [van_der_waals, double_layer, contact, drag, brownian, drift, electrolysis, electrode]
+integrator: brownian
+numerics: {contact_softening: 1.0e-5, h_min_nm: 2.0, dt_safety: 0.5, table_inner_overlap: 0.03, state_bins: 8, callback_interval: 100}
+outputs: {dump_interval_s: 0.02, thermo_interval_s: 0.01, restart_interval_s: 0.1}
