@@ -66,7 +66,10 @@ $defs:
   campaign:
     type: object
     additionalProperties: false
-    required: [base_scene, axes, seeds]
+    required: [base_scene, seeds]
+    oneOf:
+      - {required: [axes], not: {required: [points]}}
+      - {required: [points], not: {required: [axes]}}
     properties:
       description: {type: string}
       base_scene: {type: string, minLength: 1, description: shipped scene name or a scene YAML path}
@@ -81,6 +84,18 @@ $defs:
         description: scene key (dotted) -> values; the first is the diagram's x axis, the second its y
         propertyNames: {$ref: "#/$defs/scene_key"}
         additionalProperties: {$ref: "#/$defs/axis"}
+      points:
+        type: array
+        minItems: 1
+        description: >-
+          explicit points instead of axes: each a mapping of overrides (scene key (dotted) -> value) with an
+          optional label (distinct, [A-Za-z0-9_-]); for points that differ in several keys (the Fig. 3 triplet)
+        items:
+          type: object
+          properties:
+            label: {type: string, pattern: "^[A-Za-z0-9_-]{1,40}$"}
+          propertyNames:
+            anyOf: [{const: label}, {$ref: "#/$defs/scene_key"}]
       seeds:
         type: array
         minItems: 1

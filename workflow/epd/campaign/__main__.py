@@ -51,9 +51,11 @@ def main(argv=None) -> int:
 
             man = json.loads(Path(args.manifest).read_text())
             fig = man.get("figure") or {}
-            pts = plot_phase_diagram(read_table(args.table), man["axes"], args.output,
+            # a campaign of labelled points (points:) is drawn over its labels, one column each
+            labelled = any("label" in p for p in man["points"])
+            pts = plot_phase_diagram(read_table(args.table), ["label"] if labelled else man["axes"], args.output,
                                      title=fig.get("title", f"campaign {man['campaign']}"),
-                                     xlog=fig.get("xlog"), ylog=fig.get("ylog"))
+                                     xlog=False if labelled else fig.get("xlog"), ylog=fig.get("ylog"))
             print(f"epd.campaign: {args.output}: {len(pts)} points")
     except (InputError, OSError, KeyError, ValueError) as exc:
         print(f"epd.campaign {args.cmd}: error: {exc}", file=sys.stderr)

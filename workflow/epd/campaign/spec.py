@@ -14,7 +14,22 @@ A campaign is one mapping in the workflow config (``config["campaigns"][name]``;
       tasks: 1                            # MPI tasks per run (optional; default 1)
       mpi_points: [{suspension.mg_mM: 0.5}]   # points run on mpi_tasks tasks (optional)
 
-A point is one combination of axis values; its id is ``p`` + 12 hex digits of the SHA-256 of
+Instead of ``axes``, a campaign may list its points explicitly (``points:``), for scenes that differ
+in several keys at once (the paper's Fig. 3 triplet)::
+
+    fig3:
+      base_scene: paper_stable
+      points:                             # each a mapping of overrides (scene key -> value)
+        - {label: stable}                 # optional label (the table's and figure's name of the point)
+        - {label: flocculated, suspension.mg_mM: 0.5, suspension.ph0: 3.0}
+        - {label: coagulated, suspension.mg_mM: 8.0}
+      seeds: [1, 2, 3]
+
+The keys of all points are the campaign's columns (a point that does not set a key leaves the base
+scene's value; its column is empty). Labels are distinct; a point without one is labelled by its
+position (``1``, ``2``, ...). ``mpi_points`` then names points by override keys or by ``label``.
+
+A point is one combination of axis values (or one entry of ``points``); its id is ``p`` + 12 hex digits of the SHA-256 of
 the canonical JSON of its scene (the base scene's YAML content with the overrides applied, without
 name, description and seed). Editing the base scene or an override changes every id (all points
 rerun); editing one axis value adds new ids for the new values only. Comments in the base scene
@@ -54,6 +69,7 @@ class Point:
     axes: dict
     scene: dict = field(repr=False)
     tasks: int = 1
+    label: str | None = None
 
     def run_scene(self, seed: int) -> dict:
         """The scene of the run of this point with ``seed`` (numerics.seed set)."""
@@ -86,7 +102,18 @@ class Campaign:
 
     @property
     def axes(self) -> list[str]:
-        return list(self.spec["axes"])
+        """The columns of the campaign: its axis keys, or for ``points:`` the keys the points set."""
+        if "axes" in self.spec:
+            return list(self.spec["axes"])
+        keys: list[str] = []
+        for p in self.points:
+            keys += [k for k in p.axes if k not in keys]
+        return keys
+
+    @property
+    def explicit_points(self) -> bool:
+        """True for a campaign of ``points:`` (labelled points) rather than a grid of ``axes:``."""
+        return "points" in self.spec
 
     @property
     def runs(self) -> list[Run]:
@@ -103,7 +130,8 @@ class Campaign:
         return {"campaign": self.name, "axes": self.axes, "seeds": list(self.seeds),
                 "base_scene": str(self.base_path), "preset": self.spec.get("preset"),
                 "figure": self.spec.get("figure", {}),
-                "points": [{"id": p.id, "axes": p.axes, "tasks": p.tasks} for p in self.points]}
+                "points": [{"id": p.id, "axes": p.axes, "tasks": p.tasks, **({"label": p.label} if p.label else {})}
+                           for p in self.points]}
 
 
 def axis_values(key: str, spec) -> list:
@@ -194,6 +222,37 @@ def _same(a, b) -> bool:
     return a == b
 
 
+def _with_label(axes: dict, label) -> dict:
+    return {**axes, "label": label} if label is not None else axes
+
+
+def _combinations(spec: dict) -> tuple[list[dict], list]:
+    """The points' overrides and labels: the grid of ``axes`` (labels None) or the list ``points``."""
+    if ("axes" in spec) == ("points" in spec):
+        raise InputError("axes", None, "either axes (a grid) or points (a list of overrides), not both or neither")
+    if "axes" in spec:
+        keys = list(spec["axes"])
+        grids = [axis_values(k, spec["axes"][k]) for k in keys]
+        return [dict(zip(keys, c, strict=True)) for c in itertools.product(*grids)], [None] * math.prod(map(len, grids))
+    items = spec["points"]
+    if not isinstance(items, list) or not items:
+        raise InputError("points", items, "a non-empty list of mappings (scene key -> value, optional label)")
+    combos, labels = [], []
+    for i, item in enumerate(items):
+        if not isinstance(item, dict):
+            raise InputError(f"points[{i}]", item, "a mapping of scene keys to values (optional label)")
+        item = dict(item)
+        label = item.pop("label", None)
+        label = str(i + 1) if label is None else label
+        if not isinstance(label, str) or not NAME_RE.match(label) or len(label) > 40:
+            raise InputError(f"points[{i}].label", label, "1-40 characters from [A-Za-z0-9_-]")
+        if label in labels:
+            raise InputError(f"points[{i}].label", label, "distinct labels")
+        combos.append(item)
+        labels.append(label)
+    return combos, labels
+
+
 def load_campaign(name: str, spec: dict, workdir: str | Path = ".", validate_scenes: bool = True,
                   also: tuple = ()) -> Campaign:
     """Expand and check one campaign of the config. Raises :class:`InputError` naming the campaign.
@@ -212,23 +271,22 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     base_path = resolve_base_scene(spec["base_scene"], workdir, also)
     base = _read_yaml(base_path)
     _absolute_zeta(base, base_path.parent)
-    for key in list(spec.get("set", {})) + list(spec["axes"]):
+    combos, labels = _combinations(spec)
+    for key in list(spec.get("set", {})) + [k for c in combos for k in c]:
         if key in RESERVED_KEYS:
             raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys)")
     for key, value in spec.get("set", {}).items():
         set_key(base, key, value)
-    keys = list(spec["axes"])
-    grids = [axis_values(k, spec["axes"][k]) for k in keys]
+    keys = list(dict.fromkeys(k for c in combos for k in c))
     tasks = int(spec.get("tasks", 1))
     mpi_tasks = int(spec.get("mpi_tasks", 2))
     mpi_points = list(spec.get("mpi_points", []))
     for w in mpi_points:
         for k in w:
-            if k not in keys:
-                raise InputError(f"mpi_points.{k}", w[k], "a key of axes")
+            if k not in keys and not (k == "label" and labels[0] is not None):
+                raise InputError(f"mpi_points.{k}", w[k], "a key of axes" if "axes" in spec else "a key of points or label")
     points, seen = [], {}
-    for combo in itertools.product(*grids):
-        axes = dict(zip(keys, combo, strict=True))
+    for axes, label in zip(combos, labels, strict=True):
         scene = copy.deepcopy(base)
         for k, v in axes.items():
             set_key(scene, k, v)
@@ -237,8 +295,8 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
         pid = point_id(scene)
         scene["name"] = f"{name}_{pid}"
         # sorted keys: the order of the axes (which is x, which is y) reruns nothing
-        scene["description"] = f"campaign {name} point " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else
-                                                                      f"{k}={v}" for k, v in sorted(axes.items()))
+        values = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in sorted(axes.items()))
+        scene["description"] = f"campaign {name} point " + (f"{label}: " if label else "") + values
         scene["description"] = "".join(c for c in scene["description"] if c.isalnum() or c in " _.,;:()+/=%-")[:200]
         if validate_scenes:
             check = copy.deepcopy(scene)
@@ -246,15 +304,16 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
             try:
                 scene_from_dict(check, base_dir=base_path.parent)
             except InputError as exc:
-                where = ", ".join(f"{k}={v}" for k, v in sorted(axes.items()))
+                where = ", ".join(f"{k}={v}" for k, v in sorted(_with_label(axes, label).items()))
                 raise InputError(f"point ({where}): {exc.field}", exc.value, exc.allowed) from None
         if pid in seen:
-            raise InputError("axes", axes, f"points with distinct scenes (same scene as {seen[pid]})")
+            raise InputError("axes" if label is None else "points", axes,
+                             f"points with distinct scenes (same scene as {seen[pid]})")
         seen[pid] = axes
-        n = mpi_tasks if any(_matches(axes, w) for w in mpi_points) else tasks
-        points.append(Point(pid, axes, scene, n))
+        n = mpi_tasks if any(_matches(_with_label(axes, label), w) for w in mpi_points) else tasks
+        points.append(Point(pid, axes, scene, n, label))
     for w in mpi_points:
-        if not any(_matches(p.axes, w) for p in points):
+        if not any(_matches(_with_label(p.axes, p.label), w) for p in points):
             raise InputError("mpi_points", w, "axis values of a point of the grid")
     seeds = tuple(int(s) for s in spec["seeds"])
     if len(set(seeds)) != len(seeds):

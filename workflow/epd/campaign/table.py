@@ -1,9 +1,12 @@
 """The campaign's aggregate table (one row per run) and the per-point summary of its replicas.
 
-Row columns: ``point``, the axis keys, ``seed``, ``mpi_ranks``, ``state`` (final frame, docs/analysis.md),
+Row columns: ``point``, ``label`` (campaigns of explicit ``points:`` only), the axis keys, ``seed``, ``mpi_ranks``, ``state`` (final frame, docs/analysis.md),
 ``t_c_s`` (empty when not reached), ``packing_density``, ``psi6`` and ``deposit_count`` (final
 frame; empty when there is no deposit band), ``simulated_time_s``, ``wall_time_s`` (run.json) and
 ``run`` (the run folder).
+
+A finished run folder also gets ``provenance.json``: the git commit (and dirty flag) of the epd
+source that ran it, read when the run completed (the report's per-run summaries quote it).
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ import json
 import math
 import os
 import shutil
+import subprocess
 from collections import Counter
 from pathlib import Path
 
@@ -48,11 +52,38 @@ def finish_run(partial: str | Path, final: str | Path) -> Path:
         status = None
     if status != "completed":
         raise InputError("run", str(partial), f"a run folder whose {RUN_JSON} says status: completed (it says {status})")
+    _write_provenance(partial)
     if final.exists():
         shutil.rmtree(final)
     final.parent.mkdir(parents=True, exist_ok=True)
     os.replace(partial, final)
     return final
+
+
+PROVENANCE_JSON = "provenance.json"
+
+
+def source_commit() -> dict:
+    """The git commit of the installed epd source and whether its tree is dirty (None outside git)."""
+    src = Path(__file__).resolve().parents[1]
+
+    def git(*args):
+        try:
+            res = subprocess.run(["git", "-C", str(src), *args], capture_output=True, text=True, timeout=20)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return res.stdout.strip() if res.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    status = git("status", "--porcelain", "--untracked-files=no") if commit else None
+    return {"commit": commit, "dirty": None if status is None else bool(status)}
+
+
+def _write_provenance(folder: Path) -> None:
+    from .. import __version__
+
+    data = {"epd_version": __version__, **{f"epd_{k}": v for k, v in source_commit().items()}}
+    (folder / PROVENANCE_JSON).write_text(json.dumps(data, indent=2) + "\n")
 
 
 def tc_class(t_c_s) -> str:
@@ -80,7 +111,8 @@ def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
             run = json.loads((folder / RUN_JSON).read_text())
             ana = json.loads(analysis_file(root, manifest["campaign"], p["id"], key).read_text())
             final = ana.get("final") or {}
-            row = {"point": p["id"], **{k: p["axes"][k] for k in manifest["axes"]}, "seed": seed,
+            label = {"label": p["label"]} if "label" in p else {}
+            row = {"point": p["id"], **label, **{k: p["axes"].get(k) for k in manifest["axes"]}, "seed": seed,
                    "mpi_ranks": run.get("mpi_ranks"), "state": final.get("state"),
                    "t_c_s": _num(ana.get("t_c_s")), "packing_density": _num(final.get("packing_density")),
                    "psi6": _num(final.get("psi6")), "deposit_count": final.get("deposit_count"),
@@ -94,7 +126,7 @@ def write_table(rows_: list[dict], axes: list[str], path: str | Path) -> Path:
     """Write the rows as CSV (empty cells for None)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    cols = ["point", *axes, *FIXED]
+    cols = ["point", *(["label"] if any("label" in r for r in rows_) else []), *axes, *FIXED]
     tmp = path.with_suffix(".csv.tmp")
     with tmp.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=cols)
@@ -114,7 +146,7 @@ def read_table(path: str | Path, axes: list[str] | None = None) -> list[dict]:
             for k, v in r.items():
                 if v == "":
                     row[k] = None
-                elif k in ("point", "state", "run"):
+                elif k in ("point", "label", "state", "run"):
                     row[k] = v
                 elif k in ("seed", "mpi_ranks", "deposit_count"):
                     row[k] = int(v)
