@@ -10,6 +10,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyze.smk"
 include: "workflow/rules/campaign.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:

@@ -36,8 +36,54 @@ properties:
     description: campaign name -> campaign
     propertyNames: {pattern: "^[A-Za-z0-9_-]{1,40}$"}
     additionalProperties: {$ref: "#/$defs/campaign"}
+  report:
+    $ref: "#/$defs/report"
 required: [scenes, campaigns]
 $defs:
+  report:
+    type: object
+    additionalProperties: false
+    required: [output, paper_numbers, sections]
+    description: the reproduction report (workflow/rules/report.smk; config/report.yaml)
+    properties:
+      title: {type: string}
+      output: {type: string, pattern: "\\.md$", description: the report page; figures and data go to <stem>/}
+      command: {type: string, description: the command that regenerates the report (printed in its header)}
+      paper_numbers: {type: string, minLength: 1, description: "YAML of the paper's numbers: key -> {value, line|source, quote}"}
+      intro: {type: string}
+      sections:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [id, kind, title]
+          properties:
+            id: {type: string, pattern: "^[a-z0-9_]{1,40}$"}
+            kind: {enum: [fig3, phase_diagram, compare, settings, differences, cost]}
+            title: {type: string}
+            paper: {type: string, description: "what the paper says (prose; paper numbers as {paper:KEY})"}
+            text: {type: string, description: our reading and argument (prose; no literal numbers)}
+            campaign: {type: string}
+            accurate: {type: string, description: the same points at the accurate preset (fig3, settings)}
+            targets: {type: object, additionalProperties: {type: string}, description: point label -> paper number key}
+            order: {type: array, items: {type: string}, description: labels in increasing packing (fig3)}
+            axis: {$ref: "#/$defs/scene_key"}
+            reference: {type: object, required: [paper], properties: {paper: {type: string}, label: {type: string}}}
+            pairs: {type: array, items: {type: array, minItems: 2, maxItems: 2, items: {type: string}}}
+            boundaries:
+              type: array
+              items:
+                type: object
+                additionalProperties: false
+                required: [paper, below, above]
+                properties:
+                  paper: {type: string, description: key of the paper number (the axis value)}
+                  label: {type: string}
+                  "on": {enum: [state, t_c_class]}
+                  below: {type: array, minItems: 1, items: {type: string}}
+                  above: {type: array, minItems: 1, items: {type: string}}
+                  reason: {type: string, description: why ours differs, when it does (prose)}
   job:
     type: object
     additionalProperties: false

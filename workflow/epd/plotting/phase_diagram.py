@@ -27,10 +27,11 @@ def _label(key: str) -> str:
 
 
 def plot_phase_diagram(rows, axes: list[str], path, title: str | None = None, xlog: bool | None = None,
-                       ylog: bool | None = None):
+                       ylog: bool | None = None, decorate=None):
     """Draw the diagram of the table rows (one per run) over ``axes[0]`` (x) and ``axes[1]`` (y; optional).
 
     ``xlog``/``ylog``: logarithmic axes (default: when the values span more than a factor 20).
+    ``decorate(ax)``: draws more on the axes before saving (the report marks the paper's boundaries).
     Returns the per-point summary that was drawn (epd.campaign.table.summarise).
     """
     pts = summarise(rows, axes)
@@ -82,6 +83,8 @@ def plot_phase_diagram(rows, axes: list[str], path, title: str | None = None, xl
     reps = sorted({p["replicas"] for p in pts})
     ax.set_title((title + "\n" if title else "") + f"{len(pts)} points, {n_runs} runs "
                  f"({'/'.join(map(str, reps))} replica{'s' if reps != [1] else ''} each)", fontsize=9)
+    if decorate is not None:
+        decorate(ax)
     fig.subplots_adjust(right=0.72)
     save(fig, path)
     return pts

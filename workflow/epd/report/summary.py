@@ -1,0 +1,87 @@
+"""Per-run summaries: the small JSON the report keeps of each run (docs/reproduction/data/runs/).
+
+A summary copies, from its run folder and the run's Snakemake jobs, only what the report uses:
+identity (run id, campaign, point, label, seed, scene sha256, epd version and source commit), the
+run (wall time, steps, dt, simulated time, particles, the scene), the analysis (``final`` values and
+t_c) and the benchmark rows (wall and CPU time of the run and analyze jobs). Quantities keep the
+path they have in their source file (``run.*`` = run.json, ``analysis.*`` = analysis.json,
+``benchmark.*`` = the TSV), so a number of the report recomputes from the raw files as well.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from ..campaign.table import PROVENANCE_JSON
+from ..contract import RUN_JSON
+
+RUN_KEYS = ("run_id", "status", "seed", "dimension", "natoms", "dt_s", "dt_limit_s", "n_steps", "steps",
+            "simulated_time_s", "wall_time_s", "atom_steps_per_s", "mpi_ranks", "scene_name", "scene_sha256",
+            "epd_version", "lammps_version", "scene")
+FINAL_KEYS = ("state", "time_s", "n_particles", "deposit_count", "packing_density", "local_density_mean", "psi6",
+              "q6", "order_local_mean", "coordination_mean", "f_primary", "f_secondary", "f_bound", "n_zone",
+              "n_clusters", "largest_cluster", "front_mean_m", "front_roughness_m")
+BENCH_COLS = ("s", "max_rss", "mean_load", "cpu_time")
+
+
+def read_benchmark(path: str | Path | None) -> dict | None:
+    """The first row of a Snakemake benchmark TSV (s, max_rss MB, mean_load, cpu_time s), None if absent."""
+    if path is None or not Path(path).is_file():
+        return None
+    with Path(path).open(newline="") as fh:
+        row = next(csv.DictReader(fh, delimiter="\t"), None)
+    if row is None:
+        return None
+    out = {}
+    for k in BENCH_COLS:
+        try:
+            out[k] = float(row[k])
+        except (KeyError, TypeError, ValueError):
+            out[k] = None
+    return out
+
+
+def make_summary(run_dir: str | Path, analysis_json: str | Path, campaign: str, point: str, key: str,
+                 label: str | None = None, bench_run=None, bench_analyze=None, root: str | Path = ".") -> dict:
+    """The summary of one campaign run (paths in it are relative to ``root``, the workflow's directory)."""
+    run_dir, root = Path(run_dir), Path(root)
+    run = json.loads((run_dir / RUN_JSON).read_text())
+    ana = json.loads(Path(analysis_json).read_text())
+    prov_file = run_dir / PROVENANCE_JSON
+    prov = json.loads(prov_file.read_text()) if prov_file.is_file() else {}
+    final = ana.get("final") or {}
+
+    def rel(p):
+        p = Path(p).resolve()
+        try:
+            return str(p.relative_to(root.resolve()))
+        except ValueError:
+            return str(p)
+
+    return {"run_id": run.get("run_id"), "campaign": campaign, "point": point, "label": label, "key": key,
+            "seed": run.get("seed"), "scene_sha256": run.get("scene_sha256"), "epd_version": run.get("epd_version"),
+            "epd_commit": prov.get("epd_commit"), "epd_dirty": prov.get("epd_dirty"),
+            "run_folder": rel(run_dir), "analysis_file": rel(analysis_json),
+            "run": {k: run.get(k) for k in RUN_KEYS},
+            "analysis": {"t_c_s": ana.get("t_c_s"), "n_frames": ana.get("n_frames"),
+                         "final": {k: final.get(k) for k in FINAL_KEYS}},
+            "benchmark": {"run": read_benchmark(bench_run), "analyze": read_benchmark(bench_analyze)}}
+
+
+def write_summary_job(run_dir, analysis_json, out, campaign, point, key, label, bench_run, bench_analyze) -> None:
+    """The report_summary rule: write the summary JSON of one run."""
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    data = make_summary(run_dir, analysis_json, campaign, point, key, label, bench_run, bench_analyze)
+    out.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+
+
+def load_summaries(data_dir: str | Path) -> dict[str, dict]:
+    """Run id -> summary, from ``<data_dir>/runs/**/*.json``."""
+    out = {}
+    for f in sorted(Path(data_dir, "runs").rglob("*.json")):
+        s = json.loads(f.read_text())
+        out[s["run_id"]] = s
+    return out
