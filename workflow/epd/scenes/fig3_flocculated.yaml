@@ -6,8 +6,7 @@
 # secondary well -6.9 kT at 40 nm; the counter-ions of the electrolysis deepen it near the cathode (pH 4.5, 1/kappa
 # 4.7 nm at 2 s): barrier 78 kT, well -15 kT at 21.5 nm. Flocculated in every bin: the paper's "weakly bound in a
 # secondary minimum", initially flocculated (the paper: aggregate size then depends on the suspension's age).
-# Numerics as the paper scenes (h_min 2 nm, softening 1e-5, dt = the smallest limit): the DLVO-well resolution at
-# the cathode bin's 1/kappa sets dt 2.2e-7 s, 9.1 M steps.
+# Numerics as fig3_coagulated (h_min 2 nm, contact softening 2e-6, table_inner_overlap 0.1; see there why).
 name: fig3_flocculated
 description: Paper Fig. 3b, flocculated (pH 4, Mg(OH)2 0.5 mM, 1.5 mA/cm2 = bulk field 491 V/m, 2 s)
 particles: {count: 300}
@@ -19,5 +18,5 @@ domain:
   suspension: {y_min_um: 1.0, fraction: 0.3}
 effects: [van_der_waals, double_layer, contact, drag, brownian, drift, electrolysis, electrode]
 integrator: brownian
-numerics: {contact_softening: 1.0e-5, h_min_nm: 2.0, dt_safety: 1.0, state_bins: 8, callback_interval: 100}
+numerics: {contact_softening: 2.0e-6, h_min_nm: 2.0, dt_safety: 1.0, table_inner_overlap: 0.1, table_max_points: 60000, state_bins: 8, callback_interval: 100}
 outputs: {dump_interval_s: 0.02, thermo_interval_s: 0.01, restart_interval_s: 0.1}

@@ -10,7 +10,7 @@
 # history in all three (491 -> 250 -> 200 -> 160 V/m at 0, 0.5, 1, 2 s) under the paper closure.
 # Felt landscape (tables as LAMMPS applies them, cutoff rule 0.05 kT): bulk bin barrier 323 kT at 5.6 nm, secondary
 # well -0.54 kT at 176 nm; cathode bin (pH 4.7 at 2 s) barrier 201 kT, well -2.8 kT at 73 nm: stable in every bin.
-# Numerics as the paper scenes (h_min 2 nm, softening 1e-5, dt = the smallest limit, 5.4e-7 s): 3.7 M steps.
+# Numerics as fig3_coagulated (h_min 2 nm, contact softening 2e-6, table_inner_overlap 0.1; see there why).
 name: fig3_stable
 description: Paper Fig. 3a, stable (pH 4, Mg(OH)2 0.02 mM, 0.318 mA/cm2 = bulk field 491 V/m, 2 s)
 particles: {count: 300}
@@ -22,5 +22,5 @@ domain:
   suspension: {y_min_um: 1.0, fraction: 0.3}
 effects: [van_der_waals, double_layer, contact, drag, brownian, drift, electrolysis, electrode]
 integrator: brownian
-numerics: {contact_softening: 1.0e-5, h_min_nm: 2.0, dt_safety: 1.0, state_bins: 8, callback_interval: 100}
+numerics: {contact_softening: 2.0e-6, h_min_nm: 2.0, dt_safety: 1.0, table_inner_overlap: 0.1, table_max_points: 60000, state_bins: 8, callback_interval: 100}
 outputs: {dump_interval_s: 0.02, thermo_interval_s: 0.01, restart_interval_s: 0.1}
