@@ -149,6 +149,13 @@ SIZE_CLASS = {
     "radius_nm": F("float", None, "radius of this size class", "nm", 10, 1e5),
     "fraction": F("float", None, "number fraction of this class (fractions sum to 1)", "", 0, 1, lo_open=True),
 }
+SIZE_DISTRIBUTION = {
+    "median_nm": F("float", None, "median radius of the log-normal number distribution", "nm", 10, 1e5),
+    "geometric_sd": F("float", None, "geometric standard deviation exp(sigma) of the radius (1 = monodisperse; "
+                      "1.2 is a narrow commercial powder)", "", 1.0, 3.0, lo_open=True),
+    "classes": F("int", 4, "number of equal-probability size classes it is discretised into (atom types = "
+                 "state bins x classes)", "", 2, 8),
+}
 SUSPENSION_REGION = {
     "y_min_um": F("float", 1.0, "lower edge of the initial suspension (distance from the cathode)", "um", 0, 1e4),
     "fraction": F("float", 0.1, "area (2D) or volume (3D) fraction of the initial suspension; its height follows "
@@ -237,8 +244,29 @@ def _validate(raw: dict, base_dir: Path | None) -> dict:
     praw = dict(_mapping("particles", raw.get("particles")))
     size_classes = praw.pop("size_classes", None)
     positions = praw.pop("positions_um", None)
-    _unknown("particles", praw, set(SCHEMA["particles"]) | {"size_classes", "positions_um"})
+    _unknown("particles", praw, set(SCHEMA["particles"]) | {"size_classes", "size_distribution", "positions_um"})
+    distribution = praw.pop("size_distribution", None)
     particles = _section("particles", praw, SCHEMA["particles"])
+    if distribution is not None:
+        sd = _mapping("particles.size_distribution", distribution)
+        _unknown("particles.size_distribution", sd, SIZE_DISTRIBUTION)
+        for key in ("median_nm", "geometric_sd"):
+            if key not in sd:
+                raise InputError(f"particles.size_distribution.{key}", None,
+                                 SIZE_DISTRIBUTION[key].allowed() + " (required)")
+        sd = _section("particles.size_distribution", sd, SIZE_DISTRIBUTION)
+        classes = lognormal_size_classes(sd["median_nm"], sd["geometric_sd"], sd["classes"])
+        lo_nm, hi_nm = SIZE_CLASS["radius_nm"].lo, SIZE_CLASS["radius_nm"].hi
+        if not (lo_nm <= classes[0]["radius_nm"] and classes[-1]["radius_nm"] <= hi_nm):
+            raise InputError("particles.size_distribution.geometric_sd", sd["geometric_sd"],
+                             f"a width whose class radii stay in {lo_nm:g}..{hi_nm:g} nm (at median_nm "
+                             f"{sd['median_nm']:g} they span {classes[0]['radius_nm']:g}..{classes[-1]['radius_nm']:g})")
+        # a validated scene holds both (size_classes derived); given by hand, both are refused
+        if size_classes is not None and size_classes != classes:
+            raise InputError("particles.size_distribution", "given", "either size_distribution or size_classes, "
+                             "not both")
+        particles["size_distribution"] = sd  # (absent for single-size and size_classes scenes: their sha256 stays)
+        size_classes = classes
     if size_classes is None:
         particles["size_classes"] = [{"radius_nm": particles["radius_nm"], "fraction": 1.0}]
     else:
@@ -318,6 +346,33 @@ def _validate(raw: dict, base_dir: Path | None) -> dict:
         particles["zeta_csv"] = str(csv_path.resolve())
     _check_geometry(doc)
     return doc
+
+
+def lognormal_size_classes(median_nm: float, geometric_sd: float, classes: int) -> list[dict]:
+    """Discretise a log-normal number distribution of radii into ``classes`` equal-probability classes.
+
+    ln a ~ N(mu, sigma^2), mu = ln(median_nm), sigma = ln(geometric_sd). Class k holds the quantile
+    range (k/K, (k+1)/K] of the distribution, so every class has number fraction 1/K (equal counts:
+    each class is as well sampled as the others at any particle count, which Gauss-Hermite nodes,
+    with outer weights of 1e-4 at K = 8, are not). Its radius is the class's volume-mean radius
+    (E[a^3 | class])^(1/3), so the mean particle volume, hence the suspension's volume (area)
+    fraction and the solid volume of the deposit, equal the continuous distribution's exactly:
+    E[a^3 ; a in (q_lo, q_hi)] = exp(3 mu + 9 sigma^2/2) [Phi(z_hi - 3 sigma) - Phi(z_lo - 3 sigma)].
+    (In 2D the area is the second moment; the classes keep the third, the physical particle volume.)
+    Returns [{radius_nm, fraction}], radii increasing.
+    """
+    from statistics import NormalDist
+
+    nd = NormalDist()
+    mu, sigma = math.log(median_nm), math.log(geometric_sd)
+    out = []
+    for k in range(classes):
+        z_lo = nd.inv_cdf(k / classes) if k > 0 else -math.inf
+        z_hi = nd.inv_cdf((k + 1) / classes) if k < classes - 1 else math.inf
+        phi = (lambda z: 1.0 if z == math.inf else 0.0 if z == -math.inf else nd.cdf(z))
+        m3 = math.exp(3 * mu + 4.5 * sigma**2) * (phi(z_hi - 3 * sigma) - phi(z_lo - 3 * sigma)) * classes
+        out.append({"radius_nm": round(m3 ** (1.0 / 3.0), 3), "fraction": 1.0 / classes})
+    return out
 
 
 def _check_geometry(doc: dict) -> None:
@@ -536,6 +591,11 @@ def scene_reference_markdown() -> str:
         lines += head + rows(f"{sec}.", spec)
         if sec == "particles":
             lines += rows("particles.size_classes[i].", SIZE_CLASS)
+            lines += ["| `particles.size_distribution` | - | null | a mapping {median_nm, geometric_sd, classes}; not "
+                      "with size_classes | a log-normal number distribution of radii, discretised into equal-"
+                      "probability classes whose radii keep the mean particle volume "
+                      "(`epd.scene.lognormal_size_classes`) |"]
+            lines += rows("particles.size_distribution.", SIZE_DISTRIBUTION)
             lines += ["| `particles.positions_um` | um | null | a list of `count` points [x, y(, z)] inside the box, "
                       "no overlaps (overlaps are refused) | explicit initial positions (single size only); "
                       "otherwise random sequential placement, no overlaps, from numerics.seed |"]
@@ -622,6 +682,10 @@ def json_schema() -> dict:
             props[sec] = _object_json_schema(spec, {
                 "size_classes": {"type": "array", "minItems": 1, "maxItems": MAX_SIZE_CLASSES,
                                  "items": _object_json_schema(SIZE_CLASS, required=tuple(SIZE_CLASS))},
+                "size_distribution": {"oneOf": [{"type": "null"}, _object_json_schema(
+                    SIZE_DISTRIBUTION, required=("median_nm", "geometric_sd"))],
+                    "description": "log-normal number distribution of radii, discretised into equal-probability "
+                                   "size classes (not with size_classes)"},
                 "positions_um": {"oneOf": [{"type": "null"}, {"type": "array", "items": vec}],
                                  "description": "explicit initial positions [x, y(, z)] in um (single size only)"},
             })
