@@ -369,8 +369,7 @@ def lognormal_size_classes(median_nm: float, geometric_sd: float, classes: int) 
     for k in range(classes):
         z_lo = nd.inv_cdf(k / classes) if k > 0 else -math.inf
         z_hi = nd.inv_cdf((k + 1) / classes) if k < classes - 1 else math.inf
-        phi = (lambda z: 1.0 if z == math.inf else 0.0 if z == -math.inf else nd.cdf(z))
-        m3 = math.exp(3 * mu + 4.5 * sigma**2) * (phi(z_hi - 3 * sigma) - phi(z_lo - 3 * sigma)) * classes
+        m3 = math.exp(3 * mu + 4.5 * sigma**2) * (nd.cdf(z_hi - 3 * sigma) - nd.cdf(z_lo - 3 * sigma)) * classes
         out.append({"radius_nm": round(m3 ** (1.0 / 3.0), 3), "fraction": 1.0 / classes})
     return out
 
