@@ -24,10 +24,16 @@ def _minimised_energy(lmp) -> float:
     return float(lmp.get_thermo("pe"))  # thermo_modify norm yes: per particle
 
 
-def jammed_packing(n: int = 1000, seed: int = 1, phi_start: float = 0.70, bisections: int = 14):
-    """(positions (n, 3), box length L, phi_J) of a jammed packing of n spheres of diameter 1."""
+def jammed_packing(n: int = 1000, seed: int = 1, phi_start: float = 0.70, bisections: int = 14, diameters=(1.0,)):
+    """(positions (n, 3), box length L, phi_J, diameters (n,)) of a jammed packing of n spheres.
+
+    ``diameters``: the diameters of equal-count size classes (default: one class of diameter 1);
+    the pair of classes i, j overlaps below (d_i + d_j)/2.
+    """
     rng = np.random.default_rng(seed)
-    vol = n * math.pi / 6.0
+    dia = np.asarray(diameters, dtype=float)
+    kinds = np.arange(n) % dia.size
+    vol = float(np.sum(math.pi / 6.0 * dia[kinds] ** 3))
     L = (vol / phi_start) ** (1.0 / 3.0)
     lmp = new_lammps()
     lmp.commands_string(f"""
@@ -36,17 +42,19 @@ atom_style atomic
 atom_modify map array
 boundary p p p
 region box block 0 {L} 0 {L} 0 {L}
-create_box 1 box
-mass 1 1.0
+create_box {dia.size} box
+mass * 1.0
 pair_style harmonic/cut
-pair_coeff 1 1 1.0 1.0
 neighbor 0.3 bin
 neigh_modify every 1 delay 0 check yes
 thermo_modify norm yes
 min_style fire
 """)
-    for p in rng.uniform(0, L, size=(n, 3)):
-        lmp.command(f"create_atoms 1 single {p[0]} {p[1]} {p[2]}")
+    for a in range(dia.size):
+        for b in range(a, dia.size):
+            lmp.command(f"pair_coeff {a + 1} {b + 1} 1.0 {0.5 * (dia[a] + dia[b])}")
+    for p, k in zip(rng.uniform(0, L, size=(n, 3)), kinds, strict=True):
+        lmp.command(f"create_atoms {k + 1} single {p[0]} {p[1]} {p[2]}")
     e = _minimised_energy(lmp)
     if e <= ENERGY_JAMMED:
         raise RuntimeError(f"not jammed at phi {phi_start}: raise phi_start")
@@ -60,11 +68,13 @@ min_style fire
         cur = mid
         if _minimised_energy(lmp) > ENERGY_JAMMED:
             hi = mid
-            best = (lmp.numpy.extract_atom("x")[:n].copy(), lmp.extract_box()[1][0] - lmp.extract_box()[0][0], mid)
+            # (local order: LAMMPS sorts atoms, so the types are read with the positions)
+            best = (lmp.numpy.extract_atom("x")[:n].copy(), lmp.numpy.extract_atom("type")[:n].copy(),
+                    lmp.extract_box()[1][0] - lmp.extract_box()[0][0], mid)
         else:
             lo = mid
     lmp.close()
     if best is None:
         raise RuntimeError("no jammed state found")
-    x, box, phi = best
-    return np.mod(np.asarray(x, dtype=float), box), float(box), float(phi)
+    x, types, box, phi = best
+    return np.mod(np.asarray(x, dtype=float), box), float(box), float(phi), dia[np.asarray(types) - 1]

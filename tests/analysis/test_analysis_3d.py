@@ -44,7 +44,7 @@ def _hcp(nx, ny, nz):
 
 @pytest.mark.lammps
 def test_lammps_jammed_packing_is_random_close_packing(rcp):
-    x, L, phi_j = rcp
+    x, L, phi_j, _ = rcp
     assert 0.63 <= phi_j <= 0.66  # O'Hern et al. 2003: monodisperse fast quench 0.639, bidisperse 0.646
     f = Frame.from_arrays(x, 0.5, [0, 0, 0], [L, L, L], periodic=[True, True, True])
     phi, _ = packing_density(f, "all")
@@ -55,7 +55,7 @@ def test_lammps_jammed_packing_is_random_close_packing(rcp):
 def test_packing_of_a_random_close_packing_deposit_with_a_cathode_wall(rcp):
     """The jammed cube cut open in y and set on a cathode: the fixed walls (mirror images) and the periodic
     x, z (images) leave the interior packing unbiased, in a Region and in the deposit band."""
-    x, L, phi_j = rcp
+    x, L, phi_j, _ = rcp
     pos = x + [0.0, 0.5, 0.0]  # lowest centres one radius above the cathode y = 0
     f = Frame.from_arrays(pos, 0.5, [0, 0, 0], [L, L + 3.0, L], periodic=[True, False, True], cathode_y_m=0.0)
     slab = Region(y_min_m=2.0, y_max_m=L - 1.5)
@@ -73,7 +73,7 @@ def test_packing_of_a_random_close_packing_deposit_with_a_cathode_wall(rcp):
 
 @pytest.mark.lammps
 def test_q6_of_random_close_packing_has_no_global_order(rcp):
-    x, L, _ = rcp
+    x, L, _, _ = rcp
     f = Frame.from_arrays(x, 0.5, [0, 0, 0], [L, L, L], periodic=[True, True, True])
     for mode in ("voronoi", "nearest"):
         q = local_order(f, mode, k=12)
@@ -121,3 +121,26 @@ def test_fcc_deposit_band_on_a_cathode_is_0_7405(tmp_path):
     assert mask.sum() > 0
     assert phi == pytest.approx(math.pi / (3 * math.sqrt(2)), abs=1e-6)
     assert BondOrder([f], neighbors="voronoi").run().results.q6[0] == pytest.approx(0.5745, abs=1e-3)
+
+
+@pytest.mark.lammps
+def test_polydisperse_jammed_packing_laguerre_against_exact_slab():
+    """Log-normal classes (geometric sd 1.2, 4 classes, as polydisperse.yaml) jammed by LAMMPS: the Laguerre
+    (radical-plane) estimate of a y-band on a cathode agrees with the exact sphere-slab volume fraction,
+    and the periodic packing equals the known solid volume over the box."""
+    from epd.scene import lognormal_size_classes
+
+    dia = [2 * c["radius_nm"] / 840.0 for c in lognormal_size_classes(420.0, 1.2, 4)]
+    x, L, phi_j, d = jammed_packing(800, seed=2, diameters=dia, bisections=12)
+    assert np.bincount(np.searchsorted(np.sort(dia), d), minlength=4).tolist() == [200] * 4
+    assert 0.63 <= phi_j <= 0.68  # polydispersity packs a little denser than 0.64
+    f = Frame.from_arrays(x, d / 2, [0, 0, 0], [L, L, L], periodic=[True, True, True])
+    assert packing_density(f, "all")[0] == pytest.approx(np.sum(math.pi / 6 * d**3) / L**3, rel=1e-9)
+    # no overlap beyond the jamming tolerance: the radii the analysis uses are the ones LAMMPS jammed
+    nl = neighbor_list(f, "nearest", k=1)
+    assert np.min(nl.distances - (d + d[nl.j]) / 2) > -1e-2
+    g = Frame.from_arrays(x + [0, 0.6, 0], d / 2, [0, 0, 0], [L, L + 3.0, L], periodic=[True, False, True])
+    band = Region(y_min_m=2.0, y_max_m=L - 1.5)
+    lag = packing_density(g, band)[0]
+    assert lag == pytest.approx(packing_density(g, band, method="exact")[0], abs=0.01)
+    assert lag == pytest.approx(phi_j, abs=0.015)
