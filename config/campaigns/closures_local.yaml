@@ -4,8 +4,9 @@
 # (Eq. 13), and once more with the exact ierfc profile under the equilibrium closure (under the paper's
 # closure the surface pH stays below 5.3 at 2 s, so the profile cannot change a state there).
 # 4 + 4 + 4 = 12 runs, one seed. Surface pH at 2 s (epd ph): paper 4.65 / 5.26 at 0.2 / 1.0 mA/cm2;
-# equilibrium 10.39 / 11.21 (it passes the IEP 6.3 after 0.17 / 0.0067 s). Cost per point:
-# docs/reproduction_beyond_notes.md.
+# equilibrium 10.39 / 11.21 (it passes the IEP 6.3 after 0.17 / 0.0067 s). Measured at 1.0 mA/cm2 (1 core,
+# loaded): paper closure 2 s = 4 M steps in 150 s; equilibrium closure at dt_safety 0.5, 0.5 s = 12.8 M steps
+# in 253 s, so its 1 s points take ~8-9 min. docs/reproduction_beyond_notes.md.
 scenes: []
 campaigns:
   closures_paper:
@@ -33,6 +34,10 @@ campaigns:
     set:
       <<: *common
       suspension.closure: equilibrium
+      # particles on both sides of the IEP heterocoagulate (-900 kT at contact): at the contact limit
+      # (dt_safety 1, the fast preset) the 1.0 mA/cm2 point overlapped past the table at t = 0.018 s
+      numerics.dt_safety: 0.5
+      process.duration_s: 1.0   # the alkaline front has pushed every particle off the cathode by 0.06 s
     axes: *axes
     seeds: [1]
     preset: fast
@@ -45,6 +50,10 @@ campaigns:
     set:
       <<: *common
       suspension.closure: equilibrium
+      # particles on both sides of the IEP heterocoagulate (-900 kT at contact): at the contact limit
+      # (dt_safety 1, the fast preset) the 1.0 mA/cm2 point overlapped past the table at t = 0.018 s
+      numerics.dt_safety: 0.5
+      process.duration_s: 1.0   # the alkaline front has pushed every particle off the cathode by 0.06 s
       effects: [van_der_waals, double_layer, contact, drag, brownian, drift, {electrolysis: {profile: exact}},
                 electrode]
     axes: *axes
