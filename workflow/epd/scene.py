@@ -151,8 +151,8 @@ SIZE_CLASS = {
 }
 SIZE_DISTRIBUTION = {
     "median_nm": F("float", None, "median radius of the log-normal number distribution", "nm", 10, 1e5),
-    "geometric_sd": F("float", None, "geometric standard deviation exp(sigma) of the radius (1 = monodisperse; "
-                      "1.2 is a narrow commercial powder)", "", 1.0, 3.0, lo_open=True),
+    "geometric_sd": F("float", None, "geometric standard deviation exp(sigma) of the radius (> 1; at 1.2, 68 % "
+                      "of the radii lie within median / 1.2 .. median x 1.2)", "", 1.0, 3.0, lo_open=True),
     "classes": F("int", 4, "number of equal-probability size classes it is discretised into (atom types = "
                  "state bins x classes)", "", 2, 8),
 }

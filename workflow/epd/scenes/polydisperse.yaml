@@ -1,5 +1,5 @@
 # Beyond the paper: polydisperse particles. Radii log-normal in number, median 420 nm (the paper's size),
-# geometric standard deviation 1.2 (sigma = ln 1.2 = 0.18, a narrow commercial ZrO2 powder), discretised
+# geometric standard deviation 1.2 (sigma = ln 1.2 = 0.18: 68 % of the radii within 350..504 nm), discretised
 # into 4 equal-probability classes whose radii are the classes' volume-mean radii (337, 397, 446, 537 nm;
 # epd.scene.lognormal_size_classes), so the mean particle volume is the distribution's. Otherwise the fast
 # stable conditions of deposit_3d in 2D: pH 4, no Mg(OH)2, 1.0 mA/cm2, 300 particles in 40 x 60 um.
