@@ -30,6 +30,9 @@ t2 = time.perf_counter()
 os.chdir(sys.argv[2]); deck.write(".")
 t3 = time.perf_counter()
 lmp = new_lammps(log="none")
+if deck.callback is not None:  # arm the deck's guarded fix external, as epd run does
+    from epd.contract import ARM_CALLBACK
+    lmp.command(ARM_CALLBACK)
 lmp.commands_string(deck.setup)
 if deck.callback is not None:  # run 0 calls the callback once
     lmp.set_fix_external_callback(deck.callback.fix_id, lambda *a: None)
