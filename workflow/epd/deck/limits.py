@@ -120,9 +120,11 @@ def _time_step(model: Model) -> None:
             dt = 1e-6
             notes.append("no stiff interaction: auto dt = 1e-6 s")
         else:
-            dt = _round_down_2_digits(min(_scaled(num["dt_safety"], limits, model.dt_hard_limits).values()))
-            if num["dt_safety"] > 1 and which in model.dt_hard_limits:
-                notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {which} limit: a contact "
+            scaled = _scaled(num["dt_safety"], limits, model.dt_hard_limits)
+            binding = min(scaled, key=lambda k: scaled[k])
+            dt = _round_down_2_digits(scaled[binding])
+            if num["dt_safety"] > 1 and binding in model.dt_hard_limits:
+                notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {binding} limit: a contact "
                              "loaded by a reachable DLVO attraction rattles out of its primary minimum above it")
     elif dt > (cap := min(_scaled(DT_SAFETY_MAX, limits, model.dt_hard_limits).values(), default=math.inf)):
         suggest = _round_down_2_digits(min(num["dt_safety"], 1.0) * limit)

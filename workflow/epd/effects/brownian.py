@@ -55,11 +55,12 @@ class Brownian(Effect):
         """The well resolution, where a felt landscape has a barrier or a secondary well (``debye_structure``)."""
         if not model.has_tables:
             return {}
-        if loads.landscapes and not any(debye_structure(land) for land in loads.landscapes):
+        n = len(loads.landscapes)
+        if n and not any(debye_structure(land) for land in loads.landscapes):
             model.dt_notes.append(
-                f"DLVO well resolution sqrt(2 D dt) <= {WELL_RESOLUTION:g}/kappa not applied: none of the "
-                f"{len(loads.landscapes)} felt landscape{'s' * (len(loads.landscapes) != 1)} has a barrier or a secondary well beyond {STRUCTURE_KT:g} kT "
-                "(the wells at contact are resolved by the contact limits)")
+                f"DLVO well resolution sqrt(2 D dt) <= {WELL_RESOLUTION:g}/kappa not applied: none of the {n} felt "
+                f"landscape{'s' * (n != 1)} has a barrier or a secondary well beyond {STRUCTURE_KT:g} kT (the wells "
+                "at contact are resolved by the contact limits)")
             return {}
         kmax = max(b.kappa_per_m for b in model.bins)
         dmax = max(c.D for c in model.classes)
