@@ -89,7 +89,8 @@ def test_kappa_a_1000(tmp_path):
           f"{rep['bytes'] / 1e6:.2f} MB, worst force error {rep['max_rel_force_error']:.2e}")
     assert 950 < ka < 1050
     assert max(rep["points"]) < 5000 and rep["bytes"] < 5e6 and rep["max_rel_force_error"] <= 1e-3
-    assert 5e-10 < deck.dt_s < 2e-9  # contact (gamma/k) and well-resolution limits, 1.7e-9 s each
+    assert 2e-10 < deck.dt_s < 2e-9  # contact gamma/k 1.7e-9 s; the bulk coagulates: gamma/(3 k), x dt_safety 0.5
+    assert "overdamped contacts in a coagulated cluster gamma/(3 k_Hertz)" in deck.dt_limits
     res = run_deck(deck, tmp_path / "r", progress=False, comm=None)
     _assert_clean(tmp_path / "r", res)
 

@@ -104,8 +104,8 @@ def test_explicit_dt_up_to_the_bound_is_accepted_with_the_warning_and_beyond_ref
 
 
 def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():
-    """paper_coagulated (no barrier): the contact is loaded by the DLVO attraction and rattles out of its well
-    above gamma/k (tests/test_well_resolution.py), so no preset takes dt beyond it."""
+    """paper_coagulated (no barrier): contacts loaded by the DLVO attraction in clusters blow up above
+    gamma/(3 k_Hertz) (tests/test_well_resolution.py), so no preset takes dt beyond it."""
     from epd.deck import build_deck
 
     d = load_scene("paper_coagulated").to_dict()
@@ -113,8 +113,8 @@ def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():
     for name in ("fast", "balanced"):
         d["numerics"] = {k: v for k, v in d["numerics"].items() if k != "dt_safety"} | {"preset": name}
         deck = build_deck(scene_from_dict(d))
-        assert deck.dt_s == base.dt_s == pytest.approx(1.1e-7)
-        assert "capped at 1 x the overdamped contact gamma/k_Hertz limit" in deck.text()
+        assert deck.dt_s == base.dt_s == pytest.approx(3.8e-8)
+        assert "capped at 1 x the overdamped contacts in a coagulated cluster gamma/(3 k_Hertz) limit" in deck.text()
         assert not any("BEYOND" in w for w in deck.warnings)
 
 

@@ -1,12 +1,15 @@
-"""The DLVO well resolution is dropped only where the felt landscape has no Debye-scale structure; outcomes hold.
+"""The DLVO well resolution is dropped only where the felt landscape has no Debye-scale structure.
 
 paper_coagulated's pair (8 mM Mg(OH)2, 1/kappa 1.95 nm, a = 420 nm): no barrier, no secondary well, the deepest
-well (-204 kT) at contact. Its deck used to run at the well resolution sqrt(2 D dt) <= 0.1/kappa (dt 3.6e-8 s);
-without it the contact limit gamma/k_Hertz binds (1.157e-7 s, dt 1.1e-7 s). Real LAMMPS, the deck's own tables
-and contact: PAIRS independent pairs (6 um apart, beyond the 537 nm cutoff) start at a gap of GAP0_NM and diffuse
-and attract until they touch. The capture times at the old dt, the new dt and the fast preset's (2.0e-7 s, 1.73x
-the contact limit) must agree: mean capture time within 3 standard errors of the difference and 20 %, and the
-fraction captured at the end (f_primary) within 0.1. Stable and flocculated landscapes keep the limit.
+well (-204 kT) at contact. Its deck used to run at the well resolution sqrt(2 D dt) <= 0.1/kappa (dt 3.6e-8 s).
+Two particles alone do not need it: PAIRS independent pairs (real LAMMPS, the deck's own tables and contact) start
+at a gap of GAP0_NM and diffuse and attract until they touch; their capture times at 3.6e-8 s and at the pair
+contact limit gamma/k_Hertz (1.157e-7 s, run at 1.1e-7 s) agree (KS distance <= 0.15, median within 20 %, every
+captured pair still in contact). But a coagulating suspension does: a particle in a cluster has several contacts
+loaded by the primary-minimum attraction, and at 0.95x (and 0.65x) the pair limit paper_coagulated stops within
+6 ms with "Pair distance < table inner cutoff". So the contact limit there is gamma/(3 k_Hertz), hard (no
+dt_safety above 1 scales it): paper_coagulated runs at 3.8e-8 s. Stable and flocculated landscapes keep the
+well resolution.
 """
 
 from __future__ import annotations
@@ -128,20 +131,22 @@ def test_paper_scenes_keep_the_well_resolution_only_where_the_landscape_has_stru
     else:
         assert f"#   {key} not applied: none of the 1 felt landscape has a barrier or a secondary well " \
                f"beyond 0.5 kT" in header
-        assert deck.dt_s == pytest.approx(1.1e-7) and deck.dt_limit_s == pytest.approx(1.157e-7, rel=1e-3)
+        assert deck.dt_limits["overdamped contact gamma/k_Hertz"] == pytest.approx(1.157e-7, rel=1e-3)
+        assert deck.dt_limit_s == pytest.approx(1.157e-7 / 3, rel=1e-3)
+        assert deck.dt_s == pytest.approx(3.8e-8)
+        assert "#   overdamped contacts in a coagulated cluster gamma/(3 k_Hertz): 3.856e-08 s" in header
 
 
 @pytest.mark.lammps
-def test_capture_of_coagulating_pairs_is_the_same_at_the_contact_limit(tmp_path):
-    """Old dt (3.6e-8 s, the well resolution) vs the new (1.1e-7 s, the contact limit): capture-time distributions
+def test_capture_of_coagulating_pairs_is_the_same_at_the_pair_contact_limit(tmp_path):
+    """Old dt (3.6e-8 s, the well resolution) vs the pair contact limit (1.1e-7 s): capture-time distributions
     within a KS distance of 0.15 (the 1 % critical value for 256 + 256 samples is 0.144), median within 20 %, every
-    pair in contact at the end. At 2.0e-7 s (1.73x the contact limit, allowed only with allow_unstable_dt because a
-    reachable primary minimum makes that limit hard) pairs rattle out of contact: why dt_safety > 1 stops there."""
+    captured pair in contact at the end. At 2.0e-7 s (1.73x) pairs rattle out of contact."""
     ref = build_deck(_scene(dt_s=3.6e-8))
-    new = build_deck(_scene(dt_safety=1.0))
+    new = build_deck(_scene(dt_s=1.1e-7, allow_unstable_dt=True))  # above the cluster limit, below the pair one
     assert "DLVO well resolution sqrt(2 D dt) <= 0.1/kappa" not in new.dt_limits
-    assert new.dt_s == pytest.approx(1.1e-7) and ref.dt_s == pytest.approx(3.6e-8)
-    assert build_deck(_scene(preset="fast")).dt_s == new.dt_s  # the hard contact limit caps dt_safety 1.8
+    assert build_deck(_scene(dt_safety=1.0)).dt_s == pytest.approx(3.8e-8)
+    assert build_deck(_scene(preset="fast")).dt_s == pytest.approx(3.8e-8)  # the hard limit caps dt_safety 1.8
     t_ref, c_ref = capture(ref, tmp_path / "ref")
     t_new, c_new = capture(new, tmp_path / "new")
     ks = _survival_distance(t_ref, t_new)
@@ -158,3 +163,27 @@ def test_capture_of_coagulating_pairs_is_the_same_at_the_contact_limit(tmp_path)
     _, c_over = capture(over, tmp_path / "over")
     print(f"in contact at the end at 2.0e-7 s: {c_over:.3f}")
     assert c_over < 0.5
+
+
+@pytest.mark.lammps
+def test_a_coagulating_suspension_at_the_pair_contact_limit_stops(tmp_path):
+    """paper_coagulated at 0.95x the pair contact limit (1.1e-7 s, forced) stops within 4 ms with the clear error;
+    at its deck's dt (3.8e-8 s, gamma/(3 k_Hertz)) the same 4 ms run completes."""
+    from epd.errors import SimulationError
+    from epd.run import run_deck
+
+    def deck(**numerics):
+        raw = load_scene("paper_coagulated").to_dict()
+        raw["process"]["duration_s"] = 0.004
+        raw["outputs"].update(dump_interval_s=0.001, restart_interval_s=0.002)
+        raw["numerics"].update(numerics)
+        return build_deck(scene_from_dict(raw))
+
+    with pytest.raises(SimulationError) as err:
+        run_deck(deck(dt_s=1.1e-7, allow_unstable_dt=True), tmp_path / "fast", progress=False)
+    msg = str(err.value)
+    assert "Pair distance < table inner cutoff" in msg and "dt = 1.1e-07 s (numerics.dt_s 1.1e-07, " \
+           "allow_unstable_dt)" in msg
+    ok = deck()
+    assert ok.dt_s == pytest.approx(3.8e-8)
+    run_deck(ok, tmp_path / "ok", progress=False)

@@ -16,7 +16,9 @@ knobs at 2x the limit, and lost paper_stable at 4x ("Pair distance < table inner
 (10 % under 2, a contact deviation still decays by 0.8 per step), balanced 1.4 (between the two settings the
 study kept, 1x and 2x; a deviation decays by 0.4 per step), accurate 0.5 (the study's reference). A dt above
 the limit is announced in the deck header and run.json (``Deck.warnings``), and a run that blows up says dt,
-its limit and the preset in its error.
+its limit and the preset in its error. Hard limits are not scaled above 1x: the contact where the primary
+minimum is reachable, and gamma/(3 k_Hertz) where the bulk coagulates in it (effects/contact.py), so
+paper_coagulated runs at 3.8e-8 s under every preset but accurate.
 
 PROVISIONAL: the other values are the study's reference (accurate), the settings of the shipped paper scenes
 (balanced), and for fast the coarser table tolerance and state bins that the reduced study found closest to

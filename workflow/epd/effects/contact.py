@@ -17,6 +17,24 @@ def _has_cathode(model) -> bool:
     return any(e.closes_cathode for e in model.effects)
 
 
+#: contacts per particle in a coagulated cluster that share the stiffest collective mode (see dt_limits)
+CLUSTER_CONTACTS = 3
+BULK_BARRIER_KT = 15.0  # the bulk coagulates in the primary minimum below this barrier (deck.limits.BARRIER_KT)
+
+
+def _bulk_coagulates(model) -> bool:
+    """No barrier above BULK_BARRIER_KT in the bulk state bin's pair landscape (smallest size class), counted from
+    the secondary well in front of it (at 3.5 mM: a 34 kT well at 10 nm behind a 37 kT climb to contact)."""
+    from ..pair_potential import felt_landscape
+
+    c = min(model.classes, key=lambda k: k.radius_m).index
+    t = model.type_id(model.bulk_bin, c)
+    land = felt_landscape(model.felt_pair(t, t), model.medium.kT)
+    if land.barrier_kT is None:
+        return True
+    return land.barrier_kT - min(0.0, land.secondary_minimum_kT or 0.0) <= BULK_BARRIER_KT
+
+
 class Contact(Effect):
     """Hertz normal contact with Mindlin tangential friction.
 
@@ -116,8 +134,21 @@ class Contact(Effect):
             name, lim = "overdamped contact gamma/k_Hertz", float(contact.overdamped_dt_limit(gmin, k_c))
         else:
             name, lim = "inertial contact sqrt(m/k_Hertz)", float(np.sqrt(mmin / k_c))
+        out = {name: lim}
         if loads.pair_reachable or loads.wall_reachable:
-            # a contact loaded by a reachable DLVO attraction (held at h_min) rattles out of its primary minimum
-            # above this limit: measured at 1.73x (tests/test_well_resolution.py), most pairs bounced 5-10 nm out
-            model.dt_hard_limits.add(name)
-        return {name: lim}
+            model.dt_hard_limits.add(name)  # two particles alone rattle out of contact at 1.73x
+        if loads.pair_reachable and _bulk_coagulates(model):
+            # The bulk suspension coagulates in the primary minimum (no barrier above BULK_BARRIER_KT in its state):
+            # clusters of contacts loaded by the DLVO attraction (held at h_min), where a particle has several and the stiffest collective mode relaxes ~CLUSTER_CONTACTS times faster
+            # than one contact. Measured on paper_coagulated (300 particles, 8 mM): 0.95x and 0.65x of gamma/k stop
+            # with "Pair distance < table inner cutoff" within 6 ms, 0.49x after 30-52 ms; 0.33x ran 0.1 s, 0.31x
+            # the 0.4 s reference runs (tests/test_well_resolution.py). At 3.5 mM (a 37 kT barrier in the bulk, reachable only near the
+            # cathode) 80 particles ran 2 s at 0.98x. A hard limit: numerics.dt_safety > 1 does not scale it.
+            z = CLUSTER_CONTACTS
+            if model.overdamped:
+                cname, clim = f"overdamped contacts in a coagulated cluster gamma/({z} k_Hertz)", lim / z
+            else:
+                cname, clim = f"inertial contacts in a coagulated cluster sqrt(m/({z} k_Hertz))", lim / np.sqrt(z)
+            out[cname] = float(clim)
+            model.dt_hard_limits.add(cname)
+        return out
