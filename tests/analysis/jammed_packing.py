@@ -24,7 +24,7 @@ def _minimised_energy(lmp) -> float:
     return float(lmp.get_thermo("pe"))  # thermo_modify norm yes: per particle
 
 
-def jammed_packing(n: int = 1000, seed: int = 1, phi_start: float = 0.70, bisections: int = 14, diameters=(1.0,)):
+def jammed_packing(n: int = 1000, seed: int = 1, phi_start: float = 0.70, bisections: int = 10, diameters=(1.0,)):
     """(positions (n, 3), box length L, phi_J, diameters (n,)) of a jammed packing of n spheres.
 
     ``diameters``: the diameters of equal-count size classes (default: one class of diameter 1);

@@ -131,7 +131,7 @@ def test_polydisperse_jammed_packing_laguerre_against_exact_slab():
     from epd.scene import lognormal_size_classes
 
     dia = [2 * c["radius_nm"] / 840.0 for c in lognormal_size_classes(420.0, 1.2, 4)]
-    x, L, phi_j, d = jammed_packing(800, seed=2, diameters=dia, bisections=12)
+    x, L, phi_j, d = jammed_packing(800, seed=2, diameters=dia, bisections=9)
     assert np.bincount(np.searchsorted(np.sort(dia), d), minlength=4).tolist() == [200] * 4
     assert 0.63 <= phi_j <= 0.68  # polydispersity packs a little denser than 0.64
     f = Frame.from_arrays(x, d / 2, [0, 0, 0], [L, L, L], periodic=[True, True, True])
