@@ -141,3 +141,22 @@ def test_memory_does_not_keep_frames(hex_dump):
     f1 = next(frames)
     assert f0.positions_m is not f1.positions_m and f0.index == 0 and f1.index == 1
     assert not hasattr(tr, "_frames")
+
+
+def test_atom_types_are_read_per_frame(tmp_path):
+    """With electrolysis the atom type is the state bin, changed by the callback during the run: each frame's
+    bonds are judged with that frame's types (MDAnalysis' topology keeps only the first frame's)."""
+    from epd.analysis.bonds import BondClassifier
+
+    bins = [[0.035, 1 / 38e-9], [0.035, 1 / 10e-9]]  # bin 0: stable (no bond at 60 nm); bin 1: flocculated
+    meta = json.loads(write_run_json(tmp_path, debye_length_m=38e-9).read_text())
+    meta["interaction"]["state_bins"] = bins
+    (tmp_path / "run.json").write_text(json.dumps(meta))
+    pos = np.array([[10 * A, 10 * A], [10 * A + 2 * A + 60e-9, 10 * A]])
+    path = dump_2d(tmp_path / "dump.lammpstrj", [(0, pos, A, {"type": [1, 1]}), (10, pos, A, {"type": [2, 1]}),
+                                                 (20, pos, A, {"type": [2, 2]})], 40 * A, 40 * A)
+    frames = list(DumpTrajectory(path))
+    assert [list(f.types) for f in frames] == [["1", "1"], ["2", "1"], ["2", "2"]]
+    kinds = [BondClassifier().classify(f).counts() for f in frames]
+    assert [k["secondary"] for k in kinds] == [0, 0, 1]  # the 60 nm gap is in the well of bin 1 only
+    assert kinds[0]["none"] == 1

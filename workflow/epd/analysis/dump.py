@@ -483,7 +483,9 @@ class DumpTrajectory:
             raise InputError("dump columns", " ".join(attrs), "coordinates x y z (or xs ys zs, xu yu zu, xsu ysu zsu)")
         extra = [c for c in ("radius", "diameter") if c in attrs]
         self.columns = [c for c in attrs if c in STATE_COLUMNS]
-        self._read_columns = extra[:1] + self.columns
+        # the atom type is read per frame: with electrolysis it is the particle's state bin, which the
+        # callback changes during the run (MDAnalysis' topology keeps only the first frame's types)
+        self._read_columns = extra[:1] + self.columns + (["type"] if "type" in attrs else [])
         self.has_radius = bool(extra)
         self.periodic3 = np.array([f[0] == "p" for f in self._scan.periodic_flags], dtype=bool)
         self._find_cathode(cathode, cathode_y_m)
@@ -590,6 +592,9 @@ class DumpTrajectory:
             radii = np.full(pos.shape[0], self.interaction.radius_m)
         if not np.all(np.isfinite(pos)) or not np.all(np.isfinite(radii)) or np.any(radii <= 0):
             raise DumpFrameError(self.path, k, "non-finite coordinates or non-positive radii", step=step, good_frames=k)
+        types = self.types
+        if "type" in data:  # this frame's types, as the topology's strings
+            types = np.asarray(data.pop("type")).astype(np.int64).astype(str)
         return Frame(
             positions_m=pos[:, :d] * s,
             radii_m=radii,
@@ -600,7 +605,7 @@ class DumpTrajectory:
             step=step,
             time_s=self.time_of_step(step),
             ids=self.ids,
-            types=self.types,
+            types=types,
             columns=data,
             cathode_y_m=self.cathode_y_m,
             has_cathode=self.has_cathode,
@@ -633,8 +638,8 @@ def write_dump(path, frames, box_lo, box_hi, periodic=(True, False, True), colum
     """Write a LAMMPS ``dump custom`` text file (for tests, examples and conversions).
 
     ``frames`` is an iterable of ``(step, positions_m (N, 2|3), radii_m (N,), extra)`` where
-    ``extra`` is a dict of per-atom arrays (or None); positions in m are written in
-    ``length_unit`` with ``digits`` significant digits. 2D positions get z = 0.
+    ``extra`` is a dict of per-atom arrays (or None; an entry ``type`` fills the type column, else 1);
+    positions in m are written in ``length_unit`` with ``digits`` significant digits. 2D positions get z = 0.
     ``box_lo``/``box_hi`` are 3-vectors in m.
     """
     s = LENGTH_UNITS_M[length_unit]
@@ -648,13 +653,14 @@ def write_dump(path, frames, box_lo, box_hi, periodic=(True, False, True), colum
             if pos.shape[1] == 2:
                 pos = np.column_stack([pos, np.zeros(n)])
             rad = np.broadcast_to(np.asarray(rad, dtype=float) / s, (n,))
-            extra = extra or {}
-            names = list(columns or extra.keys())
+            extra = dict(extra or {})
+            types = np.broadcast_to(np.asarray(extra.pop("type", 1), dtype=int), (n,))
+            names = [c for c in (columns or extra.keys()) if c != "type"]
             f.write(f"ITEM: TIMESTEP\n{int(step)}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS {flags}\n")
             for k in range(3):
                 f.write(f"{lo[k]:.10g} {hi[k]:.10g}\n")
             f.write("ITEM: ATOMS id type x y z radius" + "".join(f" {c}" for c in names) + "\n")
-            cols = [np.arange(1, n + 1), np.ones(n, dtype=int), pos[:, 0], pos[:, 1], pos[:, 2], rad]
+            cols = [np.arange(1, n + 1), types, pos[:, 0], pos[:, 1], pos[:, 2], rad]
             cols += [np.broadcast_to(np.asarray(extra[c], dtype=float), (n,)) for c in names]
             fmt = ["%d", "%d"] + [f"%.{int(digits)}g"] * (len(cols) - 2)
             np.savetxt(f, np.column_stack(cols), fmt=fmt)
