@@ -7,12 +7,13 @@
 # the deepest well at contact (-209 kT in the bulk, -314 kT at the cathode, where the counter-ions screen to
 # 1/kappa 1.3 nm): coagulated in the primary minimum; the suspension gels within ~0.1 s (t_c ~ 0.01 s) and the
 # network is drawn onto the cathode (the paper's DLA clusters accumulating into "a loose colloid network").
-# Numerics: h_min 2 nm and softening 1e-5 as the paper scenes; table_inner_overlap 0.03 (the Hertz overlap in the
-# -314 kT well under its 2.8e-10 N load is 0.67 % of the contact distance). dt_s 1.7e-8 s is given explicitly: it
-# is the DLVO-well limit of today's decks (1.74e-8 s) and is also about the contact limit of a particle with six
-# primary contacts (gamma/(z k) for explicit Euler: a bonded pair's relative coordinate has twice a particle's
-# mobility). Measured: runs at 0.95-1.0 x the one-contact limit gamma/k = 1.07e-7 s stop with "Pair distance < table
-# inner cutoff" within 3 ms, and at 0.5 x (5.3e-8 s) the 300-particle run stopped at 0.079 s. 1.5 s = 88 M steps.
+# Numerics: h_min 2 nm, softening 1e-5 and dt = the smallest limit (dt_safety 1) as the paper scenes;
+# table_inner_overlap 0.03 (the Hertz overlap in the -314 kT well under its 2.8e-10 N load is 0.67 % of the contact
+# distance). The step must resolve the collective modes of a coagulated cluster, not one contact: a bonded pair's
+# relative coordinate has twice a particle's mobility. Measured at 300 particles: 0.5 x the one-contact limit
+# gamma/k = 1.07e-7 s stopped with "Pair distance < table inner cutoff" at 0.079 s (0.95-1.0 x within 3 ms).
+# Today's decks take the DLVO-well limit, 1.74e-8 s (88 M steps for 1.5 s); a contact-cluster limit such as
+# gamma/(3 k) = 3.55e-8 s (numerics branch) gives 42 M steps. Never run it at the one-contact limit.
 name: fig3_coagulated
 description: Paper Fig. 3c, coagulated (pH 4, Mg(OH)2 8 mM, 20 mA/cm2 = bulk field 491 V/m, 1.5 s)
 particles: {count: 300}
@@ -24,5 +25,5 @@ domain:
   suspension: {y_min_um: 1.0, fraction: 0.3}
 effects: [van_der_waals, double_layer, contact, drag, brownian, drift, electrolysis, electrode]
 integrator: brownian
-numerics: {contact_softening: 1.0e-5, h_min_nm: 2.0, dt_s: 1.7e-8, dt_safety: 1.0, table_inner_overlap: 0.03, state_bins: 8, callback_interval: 100}
+numerics: {contact_softening: 1.0e-5, h_min_nm: 2.0, dt_safety: 1.0, table_inner_overlap: 0.03, state_bins: 8, callback_interval: 100}
 outputs: {dump_interval_s: 0.02, thermo_interval_s: 0.01, restart_interval_s: 0.1}
