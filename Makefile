@@ -9,7 +9,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= results/default
 
-.PHONY: demo test lint venv clean-venv bench study
+.PHONY: demo test lint venv clean-venv bench study report
 
 venv: $(STAMP)
 
@@ -37,6 +37,10 @@ bench: $(STAMP)
 # the accuracy study's reduced version (README "Accuracy and cost"); the full one: accuracy_study.py --full -j 2
 study: $(STAMP)
 	nice $(BIN)/python benchmarks/accuracy_study.py --reduced
+
+# the reproduction report (docs/reproduction.md) from the runs of config/report.yaml (README "The reproduction report")
+report: $(STAMP)
+	nice $(BIN)/snakemake report --profile workflow/profiles/local --configfile config/report.yaml
 
 clean-venv:
 	rm -rf $(VENV)

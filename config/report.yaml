@@ -131,6 +131,7 @@ campaigns:
       integrator.style: [brownian, dem]
     seeds: [1, 2]
     preset: fast
+    figure: {title: "inertial vs overdamped", xlog: false}
     resources:
       run: {runtime_min: 600, mem_mb: 2000}
 resources:

@@ -1,5 +1,5 @@
 # The reproduction report at test size (tests/test_report.py): the sections of config/report.yaml on
-# 30-particle scenes of 2 ms (config/scenes/tiny.yaml). Not physics: the machinery end to end.
+# 30-particle scenes of 2 ms (config/scenes/tiny.yaml), 28 runs. Not physics: the machinery end to end.
 #   .venv/bin/snakemake report --profile workflow/profiles/local --configfile config/report_tiny.yaml
 scenes: []
 campaigns:
@@ -24,13 +24,13 @@ campaigns:
     axes:
       suspension.mg_mM: [0.02, 0.5, 8.0]
       domain.suspension.fraction: [0.3]
-    seeds: [1, 2]
+    seeds: [1]
     preset: fast
     figure: {title: "tiny Fig. 4a", xlog: true}
   rt_fig4b:
     base_scene: config/scenes/tiny.yaml
     axes:
-      suspension.ph0: [2.5, 4.0, 5.5]
+      suspension.ph0: [2.5, 4.0]
       domain.suspension.fraction: [0.3]
     seeds: [1]
     preset: fast
@@ -39,7 +39,7 @@ campaigns:
     base_scene: config/scenes/tiny.yaml
     set: {suspension.mg_mM: 0.0}
     axes:
-      process.current_density_mA_cm2: [0.2, 1.0, 1.6]
+      process.current_density_mA_cm2: [0.2, 1.6]
       domain.suspension.fraction: [0.3]
     seeds: [1]
     preset: fast
@@ -52,33 +52,18 @@ campaigns:
     seeds: [1]
     preset: fast
     figure: {title: "tiny closures", xlog: true, ylog: false}
-  rt_profiles:
+  # one campaign for the compare sections (each selects its points): fewer runs in the test
+  rt_beyond:
     base_scene: config/scenes/tiny.yaml
     points:
-      - {label: linear}
+      - {label: base}
       - label: exact
         effects: [van_der_waals, double_layer, contact, drag, brownian, drift, {electrolysis: {profile: exact}}, electrode]
-    seeds: [1]
-    preset: fast
-  rt_3d:
-    base_scene: config/scenes/tiny.yaml
-    points:
       - {label: three_d, domain.dimension: 3, domain.size_um: [8.0, 16.0, 8.0], domain.suspension.fraction: 0.2}
-    seeds: [1, 2]
-    preset: fast
-  rt_poly:
-    base_scene: config/scenes/tiny.yaml
-    points:
-      - {label: monodisperse}
       - label: lognormal
         particles.size_classes: [{radius_nm: 340.0, fraction: 0.25}, {radius_nm: 420.0, fraction: 0.5},
                                  {radius_nm: 520.0, fraction: 0.25}]
-    seeds: [1]
-    preset: fast
-  rt_inertial:
-    base_scene: config/scenes/tiny.yaml
-    axes:
-      integrator.style: [brownian, dem]
+      - {label: dem, integrator.style: dem}
     seeds: [1]
     preset: fast
 resources:
@@ -141,22 +126,27 @@ report:
     - id: profiles
       kind: compare
       title: "Nernst-layer profiles: linear vs exact"
-      campaign: rt_profiles
-      pairs: [[linear, exact]]
+      campaign: rt_beyond
+      select: [base, exact]
+      pairs: [[base, exact]]
     - id: three_d
       kind: compare
       title: "3D deposits"
-      campaign: rt_3d
+      campaign: rt_beyond
+      select: [three_d]
       reference: {paper: rcp_3d, label: random close packing}
     - id: polydisperse
       kind: compare
       title: "Polydisperse particles"
-      campaign: rt_poly
-      pairs: [[monodisperse, lognormal]]
+      campaign: rt_beyond
+      select: [base, lognormal]
+      pairs: [[base, lognormal]]
     - id: inertial
       kind: compare
       title: "Inertial vs overdamped"
-      campaign: rt_inertial
+      campaign: rt_beyond
+      select: [base, dem]
+      pairs: [[base, dem]]
     - id: settings
       kind: settings
       title: "Settings and their error"

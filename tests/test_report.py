@@ -100,10 +100,13 @@ def check_entry(e, value_of):
 
 
 def check_page(md: str, numbers: dict):
-    texts = {e["text"].lstrip("+-") for e in numbers["numbers"]}
-    toks = number_tokens(md)
+    from collections import Counter
+
+    texts = Counter(e["text"].lstrip("+-") for e in numbers["numbers"])
+    toks = Counter(number_tokens(md))
     assert toks, "a report without numbers"
-    missing = sorted({t for t in toks if t not in texts})
+    # each occurrence needs its own entry: a number may not borrow the entry of an equal number elsewhere
+    missing = sorted(f"{t} ({n} in the page, {texts[t]} entries)" for t, n in toks.items() if n > texts[t])
     assert not missing, f"numbers in the page that are neither measured nor declared: {missing[:20]}"
     # the header names the commit and the machine
     head = re.search(r"<!-- header:.*?<!-- /header -->", md, flags=re.S).group(0)
@@ -165,7 +168,7 @@ def test_tiny_report_numbers_come_from_the_runs_of_this_invocation(tiny):
     assert len(measured) > 100
     used = {r for e in measured for r in e["runs"] + e.get("runs_ref", [])}
     assert used <= set(raw), "a number names a run that is not a run folder of this invocation"
-    assert len(used) == len(raw) == 36  # every run of the tiny config is used
+    assert len(used) == len(raw) == 28  # every run of the tiny config is used
     for e in numbers["numbers"]:
         check_entry(e, lambda rid, q: _lookup(raw[rid], q.split(".")))
     # paper numbers appear with their source, and the Fig. 3 distances are ours minus the paper's
@@ -189,12 +192,12 @@ def test_tiny_report_has_every_section_figure_and_summary(tiny):
         assert png.read_bytes()[:4] == b"\x89PNG", name
         assert f"(reproduction/figures/{name}.png)" in md
     # boundary table rows: one per paper boundary and row of the other axis, with a verdict
-    assert md.count("| stable below: 0.1 | state | 0.3 |") == 1
-    assert re.search(r"\| coagulated above: 2\.7 \| state \| 0\.3 \| [^|]+ \| (yes|no|beyond the grid) \|", md)
+    assert md.count("| `stable below`: 0.1 | state | 0.3 |") == 1
+    assert re.search(r"\| `coagulated above`: 2\.7 \| state \| 0\.3 \| [^|]+ \| (yes|no|beyond the grid) \|", md)
     # summaries: one per run, copied from its run folder
     raw = _raw_files(tiny)
     summaries = [json.loads(p.read_text()) for p in (tiny / "docs/reproduction/data/runs").rglob("*.json")]
-    assert len(summaries) == 36
+    assert len(summaries) == 28
     for s in summaries:
         r = raw[s["run_id"]]
         assert s["scene_sha256"] == r["run"]["scene_sha256"] and s["run"]["wall_time_s"] == r["run"]["wall_time_s"]

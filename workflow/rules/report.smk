@@ -6,6 +6,8 @@
 # numbers.json (<data> = docs/reproduction/data for output docs/reproduction.md). Logic: epd.report.
 
 if "report" in config:
+    import glob
+
     from epd.report.build import report_campaigns as _report_campaigns
 
     REPORT = config["report"]
@@ -63,6 +65,9 @@ if "report" in config:
             summaries=report_summaries(),
             manifests=[f"{REPORT_DATA}/campaigns/{c}.json" for c in REPORT_CAMPAIGNS],
             paper=_report_path(REPORT["paper_numbers"]),
+            # the generator and the page skeleton: a changed one rebuilds the page (not the runs)
+            generator=sorted(glob.glob(os.path.join(os.path.dirname(epd.__file__), "report", "*.py")))
+            + [os.path.join(workflow.basedir, "workflow", "report", "reproduction", "report.md")],
         output:
             md=REPORT_MD,
             numbers=f"{REPORT_DATA}/numbers.json",

@@ -66,6 +66,7 @@ $defs:
             text: {type: string, description: our reading and argument (prose; no literal numbers)}
             campaign: {type: string}
             accurate: {type: string, description: the same points at the accurate preset (fig3, settings)}
+            select: {type: array, minItems: 1, items: {type: string}, description: only these point labels of the campaign (compare)}
             targets: {type: object, additionalProperties: {type: string}, description: point label -> paper number key}
             order: {type: array, items: {type: string}, description: labels in increasing packing (fig3)}
             axis: {$ref: "#/$defs/scene_key"}

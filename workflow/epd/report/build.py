@@ -56,7 +56,10 @@ def machine() -> dict:
             "os": f"{platform.system()} {platform.release()}", "python": platform.python_version()}
 
 
-def git_state(repo: str | Path) -> dict:
+def git_state(repo: str | Path, outputs: tuple[str, ...] = ()) -> dict:
+    """HEAD of ``repo`` and whether tracked files differ from it, not counting the report's own ``outputs``
+    (a regenerated report modifies its committed page and data; that alone is not a dirty source tree)."""
+
     def git(*args):
         try:
             r = subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True, timeout=20)
@@ -65,7 +68,7 @@ def git_state(repo: str | Path) -> dict:
         return r.stdout.strip() if r.returncode == 0 else None
 
     commit = git("rev-parse", "HEAD")
-    status = git("status", "--porcelain", "--untracked-files=no")
+    status = git("status", "--porcelain", "--untracked-files=no", "--", ".", *[f":(exclude){o}" for o in outputs])
     return {"commit": commit, "dirty": bool(status) if status is not None else None}
 
 
@@ -83,7 +86,7 @@ class Ctx:
         self.figures_dir = figures_dir
         self.md_path = md_path
         self.root = root
-        self.costs: dict[str, list[dict]] = {}
+        self.costs: dict[str, list[tuple[str, list[str] | None]]] = {}
         self.by_point: dict[tuple[str, str], list[dict]] = {}
         for s in summaries.values():
             self.by_point.setdefault((s["campaign"], s["point"]), []).append(s)
@@ -95,11 +98,21 @@ class Ctx:
             raise InputError(field, campaign, "a campaign of this config (its manifest is missing)")
         return self.manifests[campaign]
 
-    def points(self, campaign: str, field: str) -> list[tuple[dict, list[dict]]]:
-        """(manifest point, its run summaries) in manifest order; every run must have a summary."""
+    def points(self, campaign: str, field: str, select: list[str] | None = None) -> list[tuple[dict, list[dict]]]:
+        """(manifest point, its run summaries) in manifest order; every run must have a summary.
+
+        ``select``: only the points with these labels (a section may use part of a campaign).
+        """
         man = self.manifest(campaign, field)
+        labels = [_label(p) for p in man["points"]]
+        for lab in select or []:
+            if lab not in labels:
+                raise InputError(f"{field.rsplit('.', 1)[0]}.select", lab, "labels of campaign " + campaign + ": "
+                                 + ", ".join(labels))
         out = []
         for p in man["points"]:
+            if select and _label(p) not in select:
+                continue
             runs = self.by_point.get((campaign, p["id"]), [])
             if len(runs) != len(man["seeds"]):
                 raise InputError(field, f"{campaign}/{p['id']}", f"{len(man['seeds'])} run summaries (found {len(runs)})")
@@ -152,9 +165,9 @@ def _order_metric(runs, dim):
     return "analysis.final.psi6" if dim == 2 else "analysis.final.q6"
 
 
-def _setup_line(ctx: Ctx, campaign: str, sec_id: str) -> str:
-    """Particles, duration, dimension, preset and replicas of a campaign (numbers from the runs)."""
-    runs = ctx.runs(campaign)
+def _setup_line(ctx: Ctx, campaign: str, sec_id: str, runs: list[dict] | None = None) -> str:
+    """Particles, duration, preset and replicas of a campaign's runs (numbers from the runs)."""
+    runs = ctx.runs(campaign) if runs is None else runs
     man = ctx.manifests[campaign]
     N = ctx.N
     parts = [f"campaign `{campaign}`"]
@@ -165,7 +178,7 @@ def _setup_line(ctx: Ctx, campaign: str, sec_id: str) -> str:
     parts.append(N.stat("max", "run.simulated_time_s", runs, ".3g", "simulated time") + " s simulated"
                  + ("" if len(dur) == 1 else " (longest)"))
     parts.append(f"preset `{man.get('preset') or 'none'}`")
-    parts.append(N.stat("n", "run.run_id", [r for r in runs if r["point"] == man["points"][0]["id"]],
+    parts.append(N.stat("n", "run.run_id", [r for r in runs if r["point"] == runs[0]["point"]],
                         what="replicas per point") + " replicas per point")
     return "Setup: " + ", ".join(parts) + "."
 
@@ -272,7 +285,8 @@ def section_phase_diagram(ctx: Ctx, sec: dict, i: int) -> str:
     for s in summ:
         runs = runs_of[s["point"]]
         cells = [N.stat("value", f"run.scene.{k}", runs, "g", f"{k} of point {s['point']}") for k in axes]
-        cells += [_state_cell(N, runs), s["t_c_class"], N.stat("median", "analysis.t_c_s", runs, ".3g", "t_c median")]
+        cells += [_state_cell(N, runs), f"`{s['t_c_class']}`",
+                  N.stat("median", "analysis.t_c_s", runs, ".3g", "t_c median")]
         body.append(cells)
     out += [_table(head, body), ""]
     if bounds:
@@ -283,7 +297,8 @@ def section_phase_diagram(ctx: Ctx, sec: dict, i: int) -> str:
             on = b.get("on", "state")
             pv = ctx.N.paper_numbers[b["paper"]]["value"]
             for br in find_brackets(summ, axis, pv, on, set(b["below"]), set(b["above"])):
-                ptext = f"{b.get('label', b['paper'])}: {N.paper(b['paper'])}"
+                # labels and class names are names (code spans), e.g. `t_c < 30 s above`
+                ptext = f"`{b.get('label', b['paper'])}`: {N.paper(b['paper'])}"
                 others = [N.stat("value", f"run.scene.{k}", [r for pid, rs in runs_of.items() for r in rs
                                                               if _same_row(summ, pid, k, v)], "g", f"{k} of the row")
                           for k, v in br.row.items()]
@@ -309,7 +324,8 @@ def section_compare(ctx: Ctx, sec: dict, i: int) -> str:
     N = ctx.N
     camp = sec["campaign"]
     man = ctx.manifest(camp, f"report.sections[{i}].campaign")
-    pts = ctx.points(camp, f"report.sections[{i}].campaign")
+    pts = ctx.points(camp, f"report.sections[{i}].campaign", sec.get("select"))
+    runs_used = [r for _, rs in pts for r in rs]
     numeric = [k for k in man["axes"] if all(isinstance(p["axes"].get(k), (int, float)) and
                                              not isinstance(p["axes"].get(k), bool) for p, _ in pts)]
     words = [k for k in man["axes"] if k not in numeric and all(isinstance(p["axes"].get(k), str) for p, _ in pts)]
@@ -333,7 +349,7 @@ def section_compare(ctx: Ctx, sec: dict, i: int) -> str:
                   N.stat("mean", "analysis.final.deposit_count", runs, ".1f", f"{lab}: deposit particles"),
                   N.stat("mean", "run.wall_time_s", runs, ".3g", f"{lab}: wall time")]
         body.append(cells)
-    out = [_setup_line(ctx, camp, sec["id"]), ""]
+    out = [_setup_line(ctx, camp, sec["id"], runs_used), ""]
     if ref:
         out += [f"Reference: {ref.get('label', ref['paper'])} = {N.paper(ref['paper'])}.", ""]
     out += [_table(head, body), ""]
@@ -396,7 +412,7 @@ def section_cost(ctx: Ctx, sec: dict, i: int) -> str:
     allruns: list[dict] = []
     seen = set()
     for sid, camps in ctx.costs.items():
-        runs = [r for c in camps for r in ctx.runs(c)]
+        runs = [r for c, sel in camps for _p, rs in ctx.points(c, f"report.sections[{i}]", sel) for r in rs]
         fresh = [r for r in runs if r["run_id"] not in seen]
         seen |= {r["run_id"] for r in runs}
         allruns += fresh
@@ -463,7 +479,8 @@ def build(report: dict, data_dir: str | Path, md_path: str | Path, figures_dir: 
         ctx.N.section = sec["id"]
         title = sec.get("title", sec["id"])
         if sec["kind"] != "cost":
-            ctx.costs[sec["id"]] = [c for c in (sec.get("campaign"), sec.get("accurate")) if c]
+            ctx.costs[sec["id"]] = [(c, sec.get("select") if c == sec.get("campaign") else None)
+                                    for c in (sec.get("campaign"), sec.get("accurate")) if c]
         parts = [f"## {title}", ""]
         said = ctx.prose(sec, "paper", i)
         if said:
@@ -476,7 +493,8 @@ def build(report: dict, data_dir: str | Path, md_path: str | Path, figures_dir: 
         toc.append(f"- [{title}](#{_anchor(title)})")
     ctx.N.section = "intro"
     intro = ctx.N.prose(" ".join(str(report.get("intro", "")).split()), "report.intro")
-    g = git_state(repo)
+    outputs = (str(md_path), str(md_path.with_suffix(""))) if not md_path.is_absolute() else ()
+    g = git_state(repo, outputs)
     m = machine()
     date = date or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     commits = sorted({s.get("epd_commit") or "unknown" for s in summaries.values()})

@@ -48,6 +48,8 @@ def replica_bars(groups: list[tuple[str, list[dict]]], path, quantities: list[tu
         if k == 0 and reference:
             ax.axhline(reference[1], color="tab:blue", ls="--", lw=1, label=reference[0])
             ax.legend(fontsize=7, loc="upper left")
+        ax.set_xlim(-0.6, len(labels) - 0.4)
+        ax.set_ylim(bottom=0.0)
         ax.set_xticks(range(len(labels)), labels, fontsize=8, rotation=20 if len(labels) > 3 else 0)
         ax.set_ylabel(ylabel)
         ax.grid(True, axis="y", alpha=0.3, zorder=0)
