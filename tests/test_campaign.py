@@ -198,3 +198,21 @@ def test_scene_job_failure_is_an_exception_with_the_log(tmp_path):
     with pytest.raises(RuntimeError, match=r"numerics.not_a_key.*\(log .*scene.log\)"):
         write_scene_job(bad, tmp_path / "s.yaml", log)
     assert "numerics.not_a_key" in log.read_text() and not (tmp_path / "s.yaml").exists()
+
+
+def test_a_point_may_run_fewer_replicas_than_its_campaign(tmp_path):
+    """points[i].seeds: a costly point runs a subset of the campaign's seeds; its id is unchanged."""
+    from epd.campaign.spec import load_campaign
+    from epd.errors import InputError
+
+    spec = {"base_scene": "paper_stable", "seeds": [1, 2, 3],
+            "points": [{"label": "cheap"}, {"label": "costly", "suspension.mg_mM": 8.0}]}
+    full = load_campaign("c", spec, tmp_path)
+    spec["points"][1]["seeds"] = [1]
+    part = load_campaign("c", spec, tmp_path)
+    assert [p.id for p in part.points] == [p.id for p in full.points]
+    assert [(r.point.label, r.seed) for r in part.runs] == [("cheap", 1), ("cheap", 2), ("cheap", 3), ("costly", 1)]
+    assert part.manifest()["points"][1]["seeds"] == [1]
+    spec["points"][1]["seeds"] = [4]
+    with pytest.raises(InputError, match=r"points\[1\]\.seeds"):
+        load_campaign("c", spec, tmp_path)

@@ -136,13 +136,15 @@ $defs:
         minItems: 1
         description: >-
           explicit points instead of axes: each a mapping of overrides (scene key (dotted) -> value) with an
-          optional label (distinct, [A-Za-z0-9_-]); for points that differ in several keys (the Fig. 3 triplet)
+          optional label (distinct, [A-Za-z0-9_-]); for points that differ in several keys (the Fig. 3 triplet).
+          A point may run fewer replicas than the campaign (seeds: a subset of the campaign's seeds).
         items:
           type: object
           properties:
             label: {type: string, pattern: "^[A-Za-z0-9_-]{1,40}$"}
+            seeds: {type: array, minItems: 1, items: {type: integer, minimum: 1, maximum: 2147483647}}
           propertyNames:
-            anyOf: [{const: label}, {$ref: "#/$defs/scene_key"}]
+            anyOf: [{const: label}, {const: seeds}, {$ref: "#/$defs/scene_key"}]
       seeds:
         type: array
         minItems: 1

@@ -70,6 +70,7 @@ class Point:
     scene: dict = field(repr=False)
     tasks: int = 1
     label: str | None = None
+    seeds: tuple[int, ...] | None = None  # this point's replicas, when it has fewer than the campaign's
 
     def run_scene(self, seed: int) -> dict:
         """The scene of the run of this point with ``seed`` (numerics.seed set)."""
@@ -117,7 +118,11 @@ class Campaign:
 
     @property
     def runs(self) -> list[Run]:
-        return [Run(p, s) for p in self.points for s in self.seeds]
+        return [Run(p, s) for p in self.points for s in self.point_seeds(p)]
+
+    def point_seeds(self, p: Point) -> tuple[int, ...]:
+        """The seeds of point ``p``: its own ``seeds:`` (explicit points only) or the campaign's."""
+        return p.seeds if p.seeds is not None else self.seeds
 
     def point(self, pid: str) -> Point:
         for p in self.points:
@@ -130,7 +135,8 @@ class Campaign:
         return {"campaign": self.name, "axes": self.axes, "seeds": list(self.seeds),
                 "base_scene": str(self.base_path), "preset": self.spec.get("preset"),
                 "figure": self.spec.get("figure", {}),
-                "points": [{"id": p.id, "axes": p.axes, "tasks": p.tasks, **({"label": p.label} if p.label else {})}
+                "points": [{"id": p.id, "axes": p.axes, "tasks": p.tasks, "seeds": list(self.point_seeds(p)),
+                            **({"label": p.label} if p.label else {})}
                            for p in self.points]}
 
 
@@ -226,18 +232,20 @@ def _with_label(axes: dict, label) -> dict:
     return {**axes, "label": label} if label is not None else axes
 
 
-def _combinations(spec: dict) -> tuple[list[dict], list]:
-    """The points' overrides and labels: the grid of ``axes`` (labels None) or the list ``points``."""
+def _combinations(spec: dict) -> tuple[list[dict], list, list]:
+    """The points' overrides, labels and own seeds: the grid of ``axes`` (labels and seeds None) or the list
+    ``points`` (each may give ``seeds:``, a list of the campaign's seeds, for a point too costly for all)."""
     if ("axes" in spec) == ("points" in spec):
         raise InputError("axes", None, "either axes (a grid) or points (a list of overrides), not both or neither")
     if "axes" in spec:
         keys = list(spec["axes"])
         grids = [axis_values(k, spec["axes"][k]) for k in keys]
-        return [dict(zip(keys, c, strict=True)) for c in itertools.product(*grids)], [None] * math.prod(map(len, grids))
+        n = math.prod(map(len, grids))
+        return [dict(zip(keys, c, strict=True)) for c in itertools.product(*grids)], [None] * n, [None] * n
     items = spec["points"]
     if not isinstance(items, list) or not items:
         raise InputError("points", items, "a non-empty list of mappings (scene key -> value, optional label)")
-    combos, labels = [], []
+    combos, labels, own_seeds = [], [], []
     for i, item in enumerate(items):
         if not isinstance(item, dict):
             raise InputError(f"points[{i}]", item, "a mapping of scene keys to values (optional label)")
@@ -248,9 +256,17 @@ def _combinations(spec: dict) -> tuple[list[dict], list]:
             raise InputError(f"points[{i}].label", label, "1-40 characters from [A-Za-z0-9_-]")
         if label in labels:
             raise InputError(f"points[{i}].label", label, "distinct labels")
+        seeds = item.pop("seeds", None)
+        if seeds is not None:
+            allowed = [int(x) for x in spec.get("seeds", [])]
+            if (not isinstance(seeds, list) or not seeds or len(set(seeds)) != len(seeds)
+                    or any(not isinstance(x, int) or x not in allowed for x in seeds)):
+                raise InputError(f"points[{i}].seeds", seeds, f"distinct seeds of the campaign's {allowed}")
+            seeds = tuple(int(x) for x in seeds)
         combos.append(item)
         labels.append(label)
-    return combos, labels
+        own_seeds.append(seeds)
+    return combos, labels, own_seeds
 
 
 def load_campaign(name: str, spec: dict, workdir: str | Path = ".", validate_scenes: bool = True,
@@ -271,7 +287,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     base_path = resolve_base_scene(spec["base_scene"], workdir, also)
     base = _read_yaml(base_path)
     _absolute_zeta(base, base_path.parent)
-    combos, labels = _combinations(spec)
+    combos, labels, own_seeds = _combinations(spec)
     for key in list(spec.get("set", {})) + [k for c in combos for k in c]:
         if key in RESERVED_KEYS:
             raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys)")
@@ -286,7 +302,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
             if k not in keys and not (k == "label" and labels[0] is not None):
                 raise InputError(f"mpi_points.{k}", w[k], "a key of axes" if "axes" in spec else "a key of points or label")
     points, seen = [], {}
-    for axes, label in zip(combos, labels, strict=True):
+    for axes, label, pseeds in zip(combos, labels, own_seeds, strict=True):
         scene = copy.deepcopy(base)
         for k, v in axes.items():
             set_key(scene, k, v)
@@ -311,7 +327,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
                              f"points with distinct scenes (same scene as {seen[pid]})")
         seen[pid] = axes
         n = mpi_tasks if any(_matches(_with_label(axes, label), w) for w in mpi_points) else tasks
-        points.append(Point(pid, axes, scene, n, label))
+        points.append(Point(pid, axes, scene, n, label, pseeds))
     for w in mpi_points:
         if not any(_matches(_with_label(p.axes, p.label), w) for p in points):
             raise InputError("mpi_points", w, "axis values of a point of the grid")

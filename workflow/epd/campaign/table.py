@@ -105,7 +105,7 @@ def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
     root = Path(root)
     out = []
     for p in manifest["points"]:
-        for seed in manifest["seeds"]:
+        for seed in p.get("seeds", manifest["seeds"]):
             key = f"seed{seed}_np{p['tasks']}"
             folder = run_folder(root, manifest["campaign"], p["id"], key)
             run = json.loads((folder / RUN_JSON).read_text())

@@ -114,8 +114,9 @@ class Ctx:
             if select and _label(p) not in select:
                 continue
             runs = self.by_point.get((campaign, p["id"]), [])
-            if len(runs) != len(man["seeds"]):
-                raise InputError(field, f"{campaign}/{p['id']}", f"{len(man['seeds'])} run summaries (found {len(runs)})")
+            want = p.get("seeds", man["seeds"])
+            if len(runs) != len(want):
+                raise InputError(field, f"{campaign}/{p['id']}", f"{len(want)} run summaries (found {len(runs)})")
             out.append((p, runs))
         return out
 
