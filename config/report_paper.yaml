@@ -26,4 +26,9 @@ numbers:
   rcp_2d_lo: {value: 0.82, unit: "", source: "physics.md, Independent references: 2D disks", quote: "random close packing 0.82..0.84"}
   rcp_2d_hi: {value: 0.84, unit: "", source: "physics.md, Independent references: 2D disks", quote: "random close packing 0.82..0.84"}
   # our own choices that the report's prose states (not the paper's): declared here with their source
-  poly_sigma_ln: {value: 0.15, unit: "", source: "our choice: config/report.yaml, campaign fig3_poly (three-point Gauss-Hermite log-normal, radii 420 nm x exp(-+sqrt(3) x 0.15), weights 1/6, 2/3, 1/6)", quote: "log-normal width sigma_ln"}
+  poly_sigma_ln: {value: 0.18, unit: "", source: "our choice: workflow/epd/scenes/polydisperse.yaml (ln 1.2; four equal-probability classes)", quote: "log-normal width sigma_ln"}
+  poly_geometric_sd: {value: 1.2, unit: "", source: "our choice: workflow/epd/scenes/polydisperse.yaml (four equal-probability classes at their volume-mean radii)", quote: "geometric standard deviation of the radii"}
+  fig3_field: {value: 491, unit: "V/m", source: "our choice: workflow/epd/scenes/fig3_*.yaml (bulk field j/sigma, set by the current density)", quote: "the same bulk field in the three Fig. 3 suspensions"}
+  softening_paper_scenes: {value: 1.0e-5, unit: "", source: "our choice: numerics.contact_softening of the paper_* scenes", quote: "contact softening of the paper scenes"}
+  softening_report: {value: 2.0e-6, unit: "", source: "our choice: numerics.contact_softening of the fig3_* scenes and the report's sweeps", quote: "contact softening of the report"}
+  ksp_mgoh2: {value: 5.6e-12, unit: "mol^3/l^3", source: "solubility product of Mg(OH)2 at 25 C (CRC Handbook)", quote: "Ksp of Mg(OH)2"}

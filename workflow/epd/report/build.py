@@ -147,17 +147,17 @@ def _table(head: list[str], rows: list[list[str]]) -> str:
 
 def _state_cell(N: Numbers, runs: list[dict]) -> str:
     """The majority state with its share of replicas, e.g. ``stable (3/3)``."""
-    counts = {s: sum(1 for r in runs if resolve(r, "analysis.final.state") == s) for s in
-              {resolve(r, "analysis.final.state") for r in runs}}
+    counts = {s: sum(1 for r in runs if resolve(r, "analysis.final.state_resolved") == s) for s in
+              {resolve(r, "analysis.final.state_resolved") for r in runs}}
     order = {s: i for i, s in enumerate(STATES)}
     state = max(counts, key=lambda s: (counts[s], order.get(s, -1)))
-    n = N.stat("count", "analysis.final.state", runs, match=state, what=f"replicas classified {state}")
-    m = N.stat("n", "analysis.final.state", runs, what="replicas")
+    n = N.stat("count", "analysis.final.state_resolved", runs, match=state, what=f"replicas classified {state}")
+    m = N.stat("n", "analysis.final.state_resolved", runs, what="replicas")
     return f"{state} ({n}/{m})"
 
 
 def majority_state(runs: list[dict]) -> str:
-    states = [resolve(r, "analysis.final.state") for r in runs]
+    states = [resolve(r, "analysis.final.state_resolved") for r in runs]
     order = {s: i for i, s in enumerate(STATES)}
     return max(set(states), key=lambda s: (states.count(s), order.get(s, -1)))
 
@@ -269,7 +269,7 @@ def section_phase_diagram(ctx: Ctx, sec: dict, i: int) -> str:
     for p, runs in pts:
         for r in runs:
             rows.append({"point": p["id"], **{k: p["axes"].get(k) for k in axes}, "seed": r["seed"],
-                         "state": resolve(r, "analysis.final.state"), "t_c_s": resolve(r, "analysis.t_c_s")})
+                         "state": resolve(r, "analysis.final.state_resolved"), "t_c_s": resolve(r, "analysis.t_c_s")})
     summ = summarise(rows, axes)
     bounds = sec.get("boundaries", [])
     marks = [(ctx.N.paper_numbers[b["paper"]]["value"], b.get("label", b["paper"])) for b in bounds]
