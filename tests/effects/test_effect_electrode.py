@@ -89,12 +89,12 @@ def test_run_and_resume_with_the_electrode_dlvo(tmp_path):
     dynamic groups; no NaN, no lost particle."""
     from epd.run import resume_deck, run_deck
 
-    deck = deck_from("default", particles={"count": 20}, process={"duration_s": 4e-6},
+    deck = deck_from("default", particles={"count": 20}, process={"duration_s": 2.5e-6},
                      effects=["van_der_waals", "double_layer", "contact", "drag", "brownian", "drift", "electrolysis",
                               WALL],
-                     numerics={"contact_softening": 1e-3, "callback_interval": 100},
-                     outputs={"dump_interval_s": 2e-6, "restart_interval_s": 2e-6, "thermo_interval_s": 2e-6})
-    assert deck.n_steps == 10000
+                     numerics={"contact_softening": 1e-3, "callback_interval": 100, "dt_s": 2.5e-10},
+                     outputs={"dump_interval_s": 1.25e-6, "restart_interval_s": 1.25e-6, "thermo_interval_s": 1.25e-6})
+    assert deck.n_steps == 10000  # dt_s under the cluster contact limit (the cathode's primary minimum is reachable)
     res = run_deck(deck, tmp_path / "r", progress=False, comm=None, steps=5000)
     assert res.natoms == 20 and np.isfinite(res.final["x"]).all()
     r = deck.resume_setup("restart/restart.5000.bin")

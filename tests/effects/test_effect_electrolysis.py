@@ -26,7 +26,7 @@ from epd import lammps_units as U
 from epd.physics import electrochem, mobility
 from epd.physics.zeta import ZetaCurve
 
-DT = 2.4e-9  # s, under the deck's limit (contact gamma/k_Hertz = 4.7e-9 s)
+DT = 2.4e-9  # s, under the deck's limit (the cluster contact limit gamma/(3 k_Hertz) = 3.2e-9 s at softening 5e-5)
 EVERY = 200  # callback interval (steps)
 DUMP = 200 * EVERY  # steps between frames (a callback step)
 J = 4.0  # mA/cm^2
@@ -56,7 +56,7 @@ def iep_run(tmp_path_factory):
         "default", particles={"count": 20}, suspension={"ph0": 4.0, "mg_mM": 0.02, "closure": "equilibrium"},
         process={"duration_s": 10 * DUMP * DT, "current_density_mA_cm2": J},
         domain={"size_um": [20.0, 30.0], "suspension": {"y_min_um": 0.5, "fraction": 0.15}},  # as measured
-        numerics={"dt_s": DT, "contact_softening": 1e-4, "table_inner_overlap": 0.07, "state_bins": 4,
+        numerics={"dt_s": DT, "contact_softening": 5e-5, "table_inner_overlap": 0.11, "state_bins": 4,
                   "callback_interval": EVERY},
         outputs={"dump_interval_s": DUMP * DT, "restart_interval_s": 10 * DUMP * DT,
                  "thermo_interval_s": DUMP * DT})
