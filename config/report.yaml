@@ -3,10 +3,10 @@
 # Each section's runs are an ordinary campaign (content-hashed points under results/campaigns/<c>/, reused
 # across invocations: an unchanged point never reruns). Prose may not contain literal numbers: paper
 # numbers are {paper:KEY} (config/report_paper.yaml, with their line in paper.txt); measured ones come from
-# the runs. PLACEHOLDERS: the Fig. 3 points and the beyond-the-paper scenes below are the shipped paper
-# scenes with small edits; swap in the fig3_* and the beyond scenes when they land (base_scene / points).
-# Cost at these settings (measured for fig4a_local, issue 11): a point takes 35-90 s at 0.02-0.5 mM and
-# 5-6 min at 3.5 mM; the Fig. 3 coagulated point (8 mM, dt 3.6e-8 s) is 56 M steps per 2 s run (hours).
+# the runs. This file lists exactly the runs the committed report was built from on the development
+# machine (2 cores): the Fig. 3 flocculated and coagulated points have one replica, the stable one three;
+# Fig. 4b has no point above pH 4.5 (a primary-minimum point there costs ~20 M steps). Add seeds or axis
+# values to extend it: only the new runs run.
 scenes: []
 campaigns:
   fig3:
@@ -17,6 +17,8 @@ campaigns:
     - label: flocculated
       suspension.mg_mM: 0.5
       process.current_density_mA_cm2: 1.5
+      seeds:
+      - 1
     - label: coagulated
       suspension.mg_mM: 8.0
       process.current_density_mA_cm2: 20.0
@@ -73,7 +75,6 @@ campaigns:
       - 3.0
       - 3.5
       - 4.5
-      - 5.5
     seeds:
     - 1
     preset: fast
