@@ -376,7 +376,7 @@ report:
     kind: compare
     title: 'The two pH closures: the paper''s and water equilibrium'
     campaign: closures
-    paper: The paper closes the ion inventory with its printed relation (its Eqs. 12-13, with a dissociation constant
+    paper: The paper closes the ion inventory with its printed relation (its closure relations, with a dissociation constant
       K of the solution), which keeps the surface pH near five for tens of seconds.
     text: 'The paper closes the ion inventory with its printed relation, which keeps the surface pH within about
       one unit of the bulk for the whole run; water equilibrium (every hydroxide produced stays in the Nernst layer)
@@ -442,7 +442,7 @@ report:
     kind: compare
     title: 'Beyond the paper: inertial (the paper''s DEM) against overdamped'
     campaign: inertial
-    text: 'The paper''s DEM integrates Newton''s equations with drag (its Eqs. 1-3); this tool''s default is overdamped
+    text: 'The paper''s DEM integrates Newton''s equations with drag (its equations of motion); this tool''s default is overdamped
       Brownian dynamics. The same small stable deposit with both: the inertial run needs a time step well below
       the velocity relaxation time m/gamma (tens of nanoseconds for these particles), the overdamped one only the
       contact and potential limits, which is the cost ratio in the table.'
