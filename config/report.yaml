@@ -383,7 +383,7 @@ report:
       raises it past the isoelectric point within a fraction of a second. Arriving particles then turn negative
       and are driven off the cathode, so no deposit forms at all, while the paper reports deposits under these conditions.
       This report therefore argues for the paper''s closure as the one that reproduces its observations, and reads
-      it as an effective description of a buffered, stirred or convected Nernst layer. Mg(OH)2 precipitation is
+      it as an effective description of a buffered, stirred or convected Nernst layer. Mg(OH)₂ precipitation is
       not modelled: with its solubility product {paper:ksp_mgoh2} it precipitates above pH ten or so at the electrolyte
       concentrations of Fig. 4a, which the paper''s closure never reaches near the cathode but the equilibrium closure
       reaches within seconds; there the model is incomplete (precipitation would remove magnesium ions and buffer
