@@ -302,7 +302,7 @@ report:
       above:
       - flocculated
       - coagulated
-      reason: PLACEHOLDER (fill in from the runs).
+      reason: '-'
     - paper: fig4a_coagulated_above
       label: coagulated above
       below:
@@ -310,7 +310,7 @@ report:
       - flocculated
       above:
       - coagulated
-      reason: PLACEHOLDER (fill in from the runs).
+      reason: '-'
   - id: fig4b
     kind: phase_diagram
     title: 'Fig. 4b: initial pH'
@@ -327,7 +327,7 @@ report:
       - coagulated
       above:
       - stable
-      reason: PLACEHOLDER (fill in from the runs).
+      reason: '-'
     - paper: fig4b_coagulated_above
       label: coagulated above
       below:
@@ -335,7 +335,10 @@ report:
       above:
       - coagulated
       - flocculated
-      reason: PLACEHOLDER (fill in from the runs).
+      reason: 'No grid point above the paper''s boundary was run here: there the cathode bins lose their barrier,
+        clusters in the primary minimum set the time step (the cluster contact limit) and one such point costs more
+        than this machine''s budget for the report allowed; the cluster config (config/campaigns/fig4b_cluster.yaml)
+        has the full axis.'
   - id: fig4c
     kind: phase_diagram
     title: 'Fig. 4c: current density'
@@ -355,7 +358,8 @@ report:
       above:
       - t_c < 30 s
       - t_c < 10 s
-      reason: PLACEHOLDER (fill in from the runs).
+      reason: 'No point coagulates within the simulated time: the runs last as long as the paper''s diagrams, and
+        its coagulation times of tens of seconds lie beyond them, so t_c is not reached anywhere on this axis.'
     - paper: fig4c_flocculated_above
       label: flocculated above
       below:
@@ -363,7 +367,8 @@ report:
       above:
       - flocculated
       - coagulated
-      reason: PLACEHOLDER (fill in from the runs).
+      reason: 'Every particle has deposited at these points, so the state is the deposit''s, judged with the same
+        felt-potential bonds: the field presses deposited particles into the secondary minimum, which reads flocculated.'
     - paper: fig4c_coagulated_above
       label: coagulated above
       below:
@@ -371,13 +376,16 @@ report:
       - flocculated
       above:
       - coagulated
-      reason: PLACEHOLDER (fill in from the runs).
+      reason: 'Under the paper''s closure the surface pH stays below the isoelectric point at every current density
+        of the grid within the simulated time, so the particles keep their charge: the cathode bins become flocculated
+        (secondary minimum) but never coagulate. The equilibrium closure does reach the isoelectric point (closures
+        section), but there the particles reverse their charge and leave the cathode instead.'
   - id: closures
     kind: compare
     title: 'The two pH closures: the paper''s and water equilibrium'
     campaign: closures
-    paper: The paper closes the ion inventory with its printed relation (its closure relations, with a dissociation constant
-      K of the solution), which keeps the surface pH near five for tens of seconds.
+    paper: The paper closes the ion inventory with its printed relation (its closure relations, with a dissociation
+      constant K of the solution), which keeps the surface pH near five for tens of seconds.
     text: 'The paper closes the ion inventory with its printed relation, which keeps the surface pH within about
       one unit of the bulk for the whole run; water equilibrium (every hydroxide produced stays in the Nernst layer)
       raises it past the isoelectric point within a fraction of a second. Arriving particles then turn negative
@@ -442,10 +450,10 @@ report:
     kind: compare
     title: 'Beyond the paper: inertial (the paper''s DEM) against overdamped'
     campaign: inertial
-    text: 'The paper''s DEM integrates Newton''s equations with drag (its equations of motion); this tool''s default is overdamped
-      Brownian dynamics. The same small stable deposit with both: the inertial run needs a time step well below
-      the velocity relaxation time m/gamma (tens of nanoseconds for these particles), the overdamped one only the
-      contact and potential limits, which is the cost ratio in the table.'
+    text: 'The paper''s DEM integrates Newton''s equations with drag (its equations of motion); this tool''s default
+      is overdamped Brownian dynamics. The same small stable deposit with both: the inertial run needs a time step
+      well below the velocity relaxation time m/gamma (tens of nanoseconds for these particles), the overdamped
+      one only the contact and potential limits, which is the cost ratio in the table.'
   - id: settings
     kind: settings
     title: Settings used and their measured error

@@ -179,8 +179,17 @@ def _setup_line(ctx: Ctx, campaign: str, sec_id: str, runs: list[dict] | None = 
     parts.append(N.stat("max", "run.simulated_time_s", runs, ".3g", "simulated time") + " s simulated"
                  + ("" if len(dur) == 1 else " (longest)"))
     parts.append(f"preset `{man.get('preset') or 'none'}`")
-    parts.append(N.stat("n", "run.run_id", [r for r in runs if r["point"] == runs[0]["point"]],
-                        what="replicas per point") + " replicas per point")
+    by_point: dict = {}
+    for r in runs:
+        by_point.setdefault(r["point"], []).append(r)
+    sizes = sorted({len(v) for v in by_point.values()})
+    most = max(by_point.values(), key=len)
+    if len(sizes) == 1:
+        parts.append(N.stat("n", "run.run_id", most, what="replicas per point") + " replicas per point")
+    else:  # points with fewer replicas than others (a costly point): say the range
+        least = min(by_point.values(), key=len)
+        parts.append(N.stat("n", "run.run_id", least, what="fewest replicas of a point") + " to "
+                     + N.stat("n", "run.run_id", most, what="most replicas of a point") + " replicas per point")
     return "Setup: " + ", ".join(parts) + "."
 
 
