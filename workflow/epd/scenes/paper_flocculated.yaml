@@ -5,7 +5,7 @@
 # The paper's boundaries (stable < 0.1, coagulated > 2.7 mmol/l) follow from the same landscape.
 # Numerics are the same in all three: h_min 2 nm keeps a 58-204 kT deep (irreversible) primary minimum
 # but presses a 4x softer contact than 0.4 nm, and dt = the smallest limit (dt_safety 1); 2 s of
-# coagulation take 56 M steps (dt 3.6e-8 s, the well resolution at 1/kappa 1.95 nm).
+# coagulation take 53 M steps (dt 3.8e-8 s, the contact limit of clusters in the primary minimum, gamma/(3 k_Hertz)).
 name: paper_flocculated
 description: Paper Fig. 4a, flocculated state (pH 4, 0.2 mA/cm2, Mg(OH)2 0.5 mM, 2 s)
 particles: {count: 300}
