@@ -4,8 +4,9 @@
 # across invocations: an unchanged point never reruns). Prose may not contain literal numbers: paper
 # numbers are {paper:KEY} (config/report_paper.yaml, with their line in paper.txt); measured ones come from
 # the runs. This file lists exactly the runs the committed report was built from on the development
-# machine (2 cores): the Fig. 3 flocculated and coagulated points have one replica, the stable one three;
-# Fig. 4b has no point above pH 4.5 (a primary-minimum point there costs ~20 M steps). Add seeds or axis
+# machine (2 cores): three replicas of each Fig. 3 state, two of every other point; Fig. 4b has no point
+# above pH 4.5 (a primary-minimum point there costs ~20 M steps). A campaign's preset replaces its base
+# scene's values of the preset's keys (dt_safety, tables, state bins, callback interval). Add seeds or axis
 # values to extend it: only the new runs run.
 scenes: []
 campaigns:
@@ -17,14 +18,10 @@ campaigns:
     - label: flocculated
       suspension.mg_mM: 0.5
       process.current_density_mA_cm2: 1.5
-      seeds:
-      - 1
     - label: coagulated
       suspension.mg_mM: 8.0
       process.current_density_mA_cm2: 20.0
       process.duration_s: 1.5
-      seeds:
-      - 1
     seeds:
     - 1
     - 2
@@ -57,6 +54,7 @@ campaigns:
       - 8.0
     seeds:
     - 1
+    - 2
     preset: fast
     resources:
       run:
@@ -77,6 +75,7 @@ campaigns:
       - 4.5
     seeds:
     - 1
+    - 2
     preset: fast
     resources:
       run:
@@ -106,6 +105,7 @@ campaigns:
       - 1.6
     seeds:
     - 1
+    - 2
     preset: fast
     resources:
       run:
@@ -160,6 +160,7 @@ campaigns:
       effects: *id003
     seeds:
     - 1
+    - 2
     preset: fast
     resources:
       run:
@@ -172,6 +173,7 @@ campaigns:
     - label: three_d
     seeds:
     - 1
+    - 2
     resources:
       run:
         runtime_min: 240
@@ -188,6 +190,7 @@ campaigns:
         classes: 4
     seeds:
     - 1
+    - 2
     resources:
       run:
         runtime_min: 240
@@ -203,6 +206,7 @@ campaigns:
       numerics.callback_interval: 2174
     seeds:
     - 1
+    - 2
     resources:
       run:
         runtime_min: 240

@@ -86,6 +86,28 @@ def test_preset_is_written_only_when_given(tmp_path):
     assert not ({p.id for p in c.points} & {p.id for p in load_campaign("tiny", tiny_spec()).points})
 
 
+def test_campaign_preset_replaces_the_base_scenes_resolution_keys(tmp_path):
+    """The base scene states dt_safety 1, state_bins 2 and callback_interval 200; a campaign that names a
+    preset runs at the preset's values of these, except where its own set/axes say otherwise."""
+    from epd.presets import PRESETS
+
+    def numerics(spec):
+        c = load_campaign("tiny", spec)
+        path = write_point_scene(c.points[0].run_scene(1), tmp_path / "s.yaml", c.base_path.parent)
+        return scene_mod.load_scene(path).data["numerics"]
+
+    plain = numerics(tiny_spec())
+    assert (plain["dt_safety"], plain["state_bins"], plain["callback_interval"]) == (1.0, 2, 200)
+    for name, values in PRESETS.items():
+        got = numerics(tiny_spec(preset=name))
+        assert {k: got[k] for k in values} == values, name
+        assert got["contact_softening"] == plain["contact_softening"]  # model choices stay the scene's
+    own = numerics(tiny_spec(preset="fast", set={"numerics.dt_safety": 0.7}))
+    assert own["dt_safety"] == 0.7 and own["state_bins"] == PRESETS["fast"]["state_bins"]
+    with pytest.raises(InputError, match=r"^campaign tiny: preset: .fastest. is not allowed; one of accurate, balanced, fast$"):
+        load_campaign("tiny", tiny_spec(preset="fastest"))
+
+
 def test_mpi_points_get_their_tasks():
     c = load_campaign("tiny", tiny_spec(mpi_points=[{"suspension.mg_mM": 0.02, "domain.suspension.fraction": 0.3}]))
     assert [p.tasks for p in c.points] == [1, 2, 1, 1]

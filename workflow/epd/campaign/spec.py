@@ -10,7 +10,8 @@ A campaign is one mapping in the workflow config (``config["campaigns"][name]``;
         suspension.mg_mM: {start: 0.01, stop: 10, num: 7, scale: log}
         domain.suspension.fraction: [0.1, 0.2, 0.3]
       seeds: [1, 2]                       # replicas: numerics.seed of each run
-      preset: fast                        # optional: written as numerics.preset
+      preset: fast                        # optional: written as numerics.preset; it replaces the base
+                                          # scene's values of the preset's keys (set/axes/points still win)
       tasks: 1                            # MPI tasks per run (optional; default 1)
       mpi_points: [{suspension.mg_mM: 0.5}]   # points run on mpi_tasks tasks (optional)
 
@@ -291,6 +292,8 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     for key in list(spec.get("set", {})) + [k for c in combos for k in c]:
         if key in RESERVED_KEYS:
             raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys)")
+    if spec.get("preset") is not None:
+        _drop_preset_keys(base, spec["preset"])
     for key, value in spec.get("set", {}).items():
         set_key(base, key, value)
     keys = list(dict.fromkeys(k for c in combos for k in c))
@@ -335,6 +338,23 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     if len(set(seeds)) != len(seeds):
         raise InputError("seeds", list(seeds), "distinct seeds")
     return Campaign(name, spec, base_path, tuple(points), seeds)
+
+
+def _drop_preset_keys(base: dict, preset: str) -> None:
+    """Remove from the base scene's ``numerics`` the keys that ``preset`` sets.
+
+    A campaign's ``preset`` is its statement of the resolution it runs at, so it replaces the base
+    scene's own values of the preset's keys (a shipped scene states ``dt_safety: 1`` for users who
+    run it alone). The campaign's ``set``, ``axes`` and ``points`` are applied afterwards and win.
+    """
+    from ..presets import PRESETS
+
+    if preset not in PRESETS:
+        raise InputError("preset", preset, f"one of {', '.join(sorted(PRESETS))}")
+    numerics = base.get("numerics")
+    if isinstance(numerics, dict):
+        for key in PRESETS[preset]:
+            numerics.pop(key, None)
 
 
 def write_point_scene(scene: dict, path: str | Path, base_dir: str | Path | None = None, comments=()) -> Path:
