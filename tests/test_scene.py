@@ -45,6 +45,10 @@ BAD = [
     ({"name": "x", "effects": [{"gravity": {"g_m_s2": True}}], "integrator": "dem"}, "effects.gravity.g_m_s2", "number"),
     ({"name": "x", "particles": {"zeta_csv": "/no/such.csv"}}, "particles.zeta_csv", "existing CSV"),
     ({"name": "x", "description": "a\nb"}, "description", "one line"),
+    # the callback applies the local field j/sigma: a given drift field would be ignored, not felt
+    ({"name": "x", "effects": ["van_der_waals", "double_layer", "contact", "drag", "brownian",
+                               {"drift": {"field_V_m": 500.0}}, "electrolysis", "electrode"]},
+     "effects.drift.field_V_m", "'auto' with effect electrolysis"),
     ({"name": "x", "particles": {"count": 1000}, "domain": {"size_um": [10, 10]}}, "domain.suspension.fraction",
      "fits"),
 ]

@@ -230,6 +230,9 @@ def _validate_effects(value, integrator: str) -> list[dict]:
     names = [next(iter(e)) for e in out]
     for n in names:
         REGISTRY[n].check_requirements(names, integrator)
+    params = {next(iter(e)): next(iter(e.values())) for e in out}
+    for n in names:
+        REGISTRY[n].check_with(params)
     return out
 
 

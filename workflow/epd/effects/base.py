@@ -77,6 +77,13 @@ class Effect:
             raise InputError("effects", names, f"effect '{cls.name}' needs one of {', '.join(cls.requires_any)}"
                              + (f": {cls.requires_why}" if cls.requires_why else ""))
 
+    @classmethod
+    def check_with(cls, effects: dict[str, dict]) -> None:
+        """Refuse parameters of other effects that this one would silently override (InputError).
+
+        ``effects``: effect name -> validated parameters, for every effect of the scene.
+        """
+
     def to_lammps(self, ctx) -> str:
         """The effect's deck section. Default: its formula only (an effect with pair terms is in the tables)."""
         return self.section("pair terms (summed into the pair tables)", [])

@@ -25,7 +25,9 @@ class Drift(Effect):
     requires = ("drag",)
     requires_why = "the electrophoretic force gamma mu E drives the drift velocity mu E only against Stokes drag"
     parameters = {
-        "field_V_m": F("float_or_auto", "auto", "field magnitude; 'auto' = j/sigma of the bulk suspension", "V/m",
+        "field_V_m": F("float_or_auto", "auto",
+                       "field magnitude; 'auto' = j/sigma of the bulk suspension (with electrolysis only 'auto': "
+                       "the local j/sigma)", "V/m",
                        0, 1e7, lo_open=True),
     }
 

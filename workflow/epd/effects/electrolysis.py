@@ -6,6 +6,7 @@ import numpy as np
 
 from .. import lammps_units as U
 from ..contract import CALLBACK_FIX, CALLBACK_SWITCH, STATE_COLUMNS
+from ..errors import InputError
 from ..fields import F
 from ..physics import electrochem, mobility
 from ..physics.state_lookup import ParticleStateTable
@@ -53,6 +54,16 @@ class Electrolysis(Effect):
                  "else \"print 'epd: no Python callback (deck not started by epd): particle states (type, charge, "
                  "pH, zeta, kappa) stay frozen at their initial values'\""]
         return self.section("cathode pH model (Python callback)", lines)
+
+    @classmethod
+    def check_with(cls, effects: dict[str, dict]) -> None:
+        # the callback drives each particle with the local field j/sigma(y, t), so a given drift field
+        # would only set the reference field of fix efield and change nothing the particles feel
+        field = effects.get("drift", {}).get("field_V_m", "auto")
+        if field != "auto":
+            raise InputError("effects.drift.field_V_m", field,
+                             "'auto' with effect electrolysis (the callback applies the local field j/sigma of the "
+                             "Nernst layer; to impose a field, remove electrolysis)")
 
     def callback(self, ctx):
         return StateHandler.from_context(ctx)
