@@ -4,8 +4,7 @@
 # across invocations: an unchanged point never reruns). Prose may not contain literal numbers: paper
 # numbers are {paper:KEY} (config/report_paper.yaml, with their line in paper.txt); measured ones come from
 # the runs. This file lists exactly the runs the committed report was built from on the development
-# machine (2 cores): three replicas of each Fig. 3 state, two of every other point; Fig. 4b has no point
-# above pH 4.5 (a primary-minimum point there costs ~20 M steps). A campaign's preset replaces its base
+# machine (2 cores): three replicas of each Fig. 3 state, two of every other point. A campaign's preset replaces its base
 # scene's values of the preset's keys (dt_safety, tables, state bins, callback interval). Add seeds or axis
 # values to extend it: only the new runs run.
 scenes: []
@@ -30,6 +29,25 @@ campaigns:
     resources:
       run:
         runtime_min: 240
+        mem_mb: 3000
+  fig3_accurate:
+    description: 'Fig. 3: the same three points at the accurate preset (the reference of the balanced runs)'
+    base_scene: fig3_stable
+    points:
+    - label: stable
+    - label: flocculated
+      suspension.mg_mM: 0.5
+      process.current_density_mA_cm2: 1.5
+    - label: coagulated
+      suspension.mg_mM: 8.0
+      process.current_density_mA_cm2: 20.0
+      process.duration_s: 1.5
+    seeds:
+    - 1
+    preset: accurate
+    resources:
+      run:
+        runtime_min: 480
         mem_mb: 3000
   fig4a:
     description: 'Fig. 4a: Mg(OH)2 concentration at pH 4, 0.2 mA/cm2, 2 s'
@@ -73,6 +91,7 @@ campaigns:
       - 3.0
       - 3.5
       - 4.5
+      - 5.5
     seeds:
     - 1
     - 2
@@ -265,6 +284,7 @@ report:
     kind: fig3
     title: 'Fig. 3: stable, flocculated and coagulated deposits'
     campaign: fig3
+    accurate: fig3_accurate
     targets:
       stable: fig3_stable
       flocculated: fig3_flocculated
@@ -288,8 +308,8 @@ report:
       here therefore keep the electrolyte of the paper''s Fig. 4a states and share one bulk field, {paper:fig3_field}
       V/m, set through the current density (the paper names current density and mass flow among the controls of
       the state). Stable and flocculated ran the paper''s time, the coagulated suspension until its gel had been
-      drawn onto the cathode. The coagulated point has one replica: its contacts in the primary minimum set the
-      time step (the cluster contact limit), so one run costs as much as all the others together on this machine.'
+      drawn onto the cathode. The coagulated point costs the most: its contacts in the primary minimum set the
+      time step (the cluster contact limit), which no preset may exceed.'
   - id: fig4a
     kind: phase_diagram
     title: 'Fig. 4a: electrolyte concentration'
@@ -468,6 +488,16 @@ report:
       because in the primary minimum the contacts set the time step. Its effect is measured here on a coagulating
       suspension, the case where it matters, against the same seeds at the paper scenes'' softening. The presets''
       own errors are in the README (Accuracy and cost).'
+  - id: settings_preset
+    kind: settings
+    title: The balanced preset against the accurate one on the Fig. 3 triplet
+    campaign: fig3
+    accurate: fig3_accurate
+    text: 'The Fig. 3 runs use the balanced preset. The same three points at the accurate preset (half the smallest
+      time-step limit, the callback ten times as often) are the reference of the accuracy study; the differences
+      here are between the balanced replica means and the accurate run of the first seed, to be read against
+      the seed-to-seed spread of the balanced replicas in the Fig. 3 section. Where the contacts in the primary
+      minimum set the time step (the coagulated point), balanced runs at that hard limit and accurate at half of it.'
   - id: differences
     kind: differences
     title: Where our results and the paper's differ, and why
