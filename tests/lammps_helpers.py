@@ -40,3 +40,20 @@ def setup_lammps(deck, folder, monkeypatch):
             f[:] = 0.0
         lmp.set_fix_external_callback(deck.callback.fix_id, noop)
     return lmp
+
+
+def setup_commands(deck, folder, periodic: bool = False) -> str:
+    """The deck's setup with its files read from ``folder`` and without its dump; with ``periodic`` also in a
+    fully periodic box without the domain walls (pairs and clusters away from any boundary)."""
+    out = []
+    for line in deck.setup.splitlines():
+        if line.startswith("dump") or (periodic and line.startswith("fix domain_walls")):
+            continue
+        if periodic and line.startswith("boundary"):
+            line = "boundary p p p"
+        if line.startswith("read_data"):
+            line = f"read_data {folder}/particles.data"
+        for name in deck.files:
+            line = line.replace(f" {name} ", f" {folder}/{name} ")
+        out.append(line)
+    return "\n".join(out)

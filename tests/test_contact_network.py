@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from lammps_helpers import setup_commands
 
 from epd.deck import build_deck
 from epd.lammps_runtime import new_lammps
@@ -77,17 +78,8 @@ def _run(deck, folder, steps):
     folder.mkdir(parents=True, exist_ok=True)
     for name, text in deck.files.items():
         (folder / name).write_text(text)
-    setup = []
-    for line in deck.setup.splitlines():
-        if line.startswith("dump"):
-            continue
-        if line.startswith("read_data"):
-            line = f"read_data {folder}/particles.data"
-        for name in deck.files:
-            line = line.replace(f" {name} ", f" {folder}/{name} ")
-        setup.append(line)
     lmp = new_lammps()
-    lmp.commands_string("\n".join(setup))
+    lmp.commands_string(setup_commands(deck, folder))
     n = lmp.get_natoms()
 
     def positions():

@@ -14,6 +14,7 @@ Measured here: worst |W - V| 0.05 kT, well -3.79 kT sampled vs -3.81 kT analytic
 
 import numpy as np
 import pytest
+from lammps_helpers import setup_commands
 from scipy.optimize import brentq
 
 from epd.constants import K_B
@@ -54,17 +55,7 @@ def _scene():
 
 def _setup(deck, folder):
     """The deck's setup in a fully periodic box, without the domain walls and the dump, pairs kept independent."""
-    out = []
-    for line in deck.setup.splitlines():
-        if line.startswith("boundary"):
-            line = "boundary p p p"
-        if line.startswith(("fix domain_walls", "dump", "read_data")):
-            if line.startswith("read_data"):
-                out.append(f"read_data {folder}/particles.data")
-            continue
-        for name in deck.files:
-            line = line.replace(f" {name} ", f" {folder}/{name} ")
-        out.append(line)
+    out = [setup_commands(deck, folder, periodic=True)]
     out += [f"group p{k} id {2 * k + 1} {2 * k + 2}" for k in range(PAIRS)]
     out += [f"neigh_modify exclude group p{k} p{j}" for k in range(PAIRS) for j in range(k + 1, PAIRS)]
     return "\n".join(out)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from lammps_helpers import setup_commands
 
 from epd.deck import build_deck
 from epd.effects.brownian import STRUCTURE_KT, debye_structure
@@ -48,18 +49,7 @@ def _scene(**numerics):
 
 def _setup(deck, folder):
     """The deck's setup in a fully periodic box, without the domain walls and the dump."""
-    out = []
-    for line in deck.setup.splitlines():
-        if line.startswith("boundary"):
-            line = "boundary p p p"
-        if line.startswith(("fix domain_walls", "dump", "read_data")):
-            if line.startswith("read_data"):
-                out.append(f"read_data {folder}/particles.data")
-            continue
-        for name in deck.files:
-            line = line.replace(f" {name} ", f" {folder}/{name} ")
-        out.append(line)
-    return "\n".join(out)
+    return setup_commands(deck, folder, periodic=True)
 
 
 def _gaps_nm(lmp):

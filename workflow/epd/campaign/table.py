@@ -16,12 +16,12 @@ import json
 import math
 import os
 import shutil
-import subprocess
 from collections import Counter
 from pathlib import Path
 
 from ..contract import RUN_JSON
 from ..errors import InputError
+from ..provenance import git_state
 
 STATES = ("stable", "flocculated", "coagulated")
 #: t_c classes of the paper's Fig. 4 (upper bounds in s); runs where t_c was not reached form a 4th
@@ -65,18 +65,7 @@ PROVENANCE_JSON = "provenance.json"
 
 def source_commit() -> dict:
     """The git commit of the installed epd source and whether its tree is dirty (None outside git)."""
-    src = Path(__file__).resolve().parents[1]
-
-    def git(*args):
-        try:
-            res = subprocess.run(["git", "-C", str(src), *args], capture_output=True, text=True, timeout=20)
-        except (OSError, subprocess.SubprocessError):
-            return None
-        return res.stdout.strip() if res.returncode == 0 else None
-
-    commit = git("rev-parse", "HEAD")
-    status = git("status", "--porcelain", "--untracked-files=no") if commit else None
-    return {"commit": commit, "dirty": None if status is None else bool(status)}
+    return git_state(Path(__file__).resolve().parents[1])
 
 
 def _write_provenance(folder: Path) -> None:

@@ -13,7 +13,6 @@ import datetime as _dt
 import json
 import os
 import platform
-import subprocess
 from pathlib import Path
 from string import Template
 
@@ -21,6 +20,7 @@ import yaml
 
 from ..campaign.table import STATES, summarise
 from ..errors import InputError
+from ..provenance import git_state
 from . import figures
 from .boundaries import find_brackets
 from .numbers import NA, Numbers, resolve
@@ -54,22 +54,6 @@ def machine() -> dict:
         pass
     return {"cpu": model or platform.processor() or "unknown", "cores": os.cpu_count(),
             "os": f"{platform.system()} {platform.release()}", "python": platform.python_version()}
-
-
-def git_state(repo: str | Path, outputs: tuple[str, ...] = ()) -> dict:
-    """HEAD of ``repo`` and whether tracked files differ from it, not counting the report's own ``outputs``
-    (a regenerated report modifies its committed page and data; that alone is not a dirty source tree)."""
-
-    def git(*args):
-        try:
-            r = subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True, timeout=20)
-        except (OSError, subprocess.SubprocessError):
-            return None
-        return r.stdout.strip() if r.returncode == 0 else None
-
-    commit = git("rev-parse", "HEAD")
-    status = git("status", "--porcelain", "--untracked-files=no", "--", ".", *[f":(exclude){o}" for o in outputs])
-    return {"commit": commit, "dirty": bool(status) if status is not None else None}
 
 
 # ---------------------------------------------------------------- helpers
