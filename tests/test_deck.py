@@ -156,6 +156,25 @@ def test_kappa_a_1000_builds_finite_tables():
     assert d.table_report["max_rel_force_error"] <= 1e-3
 
 
+def test_the_bounds_a_refusal_suggests_pass():
+    """The overlap refusal names a softening and a table_inner_overlap; either one, as printed, builds."""
+    import re
+
+    effects = ["van_der_waals", "double_layer", "contact", "drag"]
+    asked = {"contact_softening": 5e-5, "table_inner_overlap": 0.05}
+    with pytest.raises(InputError) as err:
+        deck_of(effects, suspension={"mg_mM": 20.0}, numerics=asked)
+    msg = str(err.value)
+    softening = float(re.search(r"is not allowed; >= ([0-9.e+-]+):", msg).group(1))
+    inner = float(re.search(r"raise table_inner_overlap to >= ([0-9.e+-]+)", msg).group(1))
+    assert softening > asked["contact_softening"] and inner > asked["table_inner_overlap"], msg
+    deck_of(effects, suspension={"mg_mM": 20.0}, numerics={**asked, "contact_softening": softening})
+    deck_of(effects, suspension={"mg_mM": 20.0}, numerics={**asked, "table_inner_overlap": inner})
+    # printed bounds round up (a Fig. 4b point needed 0.1008 and was told ">= 0.1", which it already had)
+    from epd.effects.contact import _up
+    assert [f"{_up(x):.2g}" for x in (0.1008, 2.02e-6, 0.1, 4.96e-4)] == ["0.11", "2.1e-06", "0.1", "0.0005"]
+
+
 def test_no_electrolyte_at_all_builds_finite_tables():
     d = deck_of(["van_der_waals", "double_layer", "contact", "drag", "electrolysis"],
                 suspension={"ph0": 7.0, "mg_mM": 0.0, "closure": "equilibrium"}, process={"current_density_mA_cm2": 0.0},

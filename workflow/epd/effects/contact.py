@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..constants import K_B
@@ -15,6 +17,14 @@ OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under
 
 def _has_cathode(model) -> bool:
     return any(e.closes_cathode for e in model.effects)
+
+
+def _up(x: float, digits: int = 2) -> float:
+    """``x`` rounded up to ``digits`` significant digits: a bound a message suggests must itself pass."""
+    if not x > 0:
+        return x
+    scale = 10.0 ** (math.floor(math.log10(x)) - digits + 1)
+    return math.ceil(round(x / scale, 9)) * scale
 
 
 class Contact(Effect):
@@ -97,21 +107,21 @@ class Contact(Effect):
         if model.has_tables and OVERLAP_MARGIN * model.contact_overlap_frac > inner:
             need = num["contact_softening"] * (OVERLAP_MARGIN * model.contact_overlap_frac / inner) ** 1.5
             raise InputError("numerics.contact_softening", num["contact_softening"],
-                             f">= {need:.2g}: the Hertz overlap under the largest load ({load:.3g} N"
+                             f">= {_up(need):.2g}: the Hertz overlap under the largest load ({load:.3g} N"
                              f"{', DLVO attraction in the primary minimum' if loads.pair_reachable else ''}) is "
                              f"{100 * model.contact_overlap_frac:.3g} % of the contact distance, deeper than "
                              f"numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = {100 * inner / OVERLAP_MARGIN:.3g} %"
                              f"; stiffen the contact or raise table_inner_overlap to "
-                             f">= {OVERLAP_MARGIN * model.contact_overlap_frac:.2g} (more table points)")
+                             f">= {_up(OVERLAP_MARGIN * model.contact_overlap_frac):.2g} (more table points)")
         if model.wall_dlvo and OVERLAP_MARGIN * model.wall_overlap_frac > 2.0 * inner:
             need = num["contact_softening"] * (OVERLAP_MARGIN * model.wall_overlap_frac / (2.0 * inner)) ** 1.5
             raise InputError("numerics.contact_softening", num["contact_softening"],
-                             f">= {need:.2g}: the Hertz overlap with the cathode under the largest load ({load_w:.3g} N"
+                             f">= {_up(need):.2g}: the Hertz overlap with the cathode under the largest load ({load_w:.3g} N"
                              f"{', sphere-plate DLVO attraction' if loads.wall_reachable else ''}) is "
                              f"{100 * model.wall_overlap_frac:.3g} % of the radius, deeper than the electrode tables "
                              f"reach (2 x numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = "
                              f"{200 * inner / OVERLAP_MARGIN:.3g} %); stiffen the contact or raise table_inner_overlap "
-                             f"to >= {OVERLAP_MARGIN * model.wall_overlap_frac / 2:.2g}")
+                             f"to >= {_up(OVERLAP_MARGIN * model.wall_overlap_frac / 2):.2g}")
         bonded = loads.pair_reachable or loads.wall_reachable
         if model.overdamped and bonded:
             # clusters in the primary minimum: every contact carries the DLVO attraction held at h_min, so the
