@@ -84,7 +84,15 @@ campaigns:
   fig4b:
     description: 'Fig. 4b: initial pH at Mg(OH)2 0.02 mM, 0.2 mA/cm2, 2 s'
     base_scene: paper_stable
-    set: *id001
+    set:
+      particles.count: 80
+      domain.size_um: *id002
+      domain.suspension.fraction: 0.3
+      process.duration_s: 2.0
+      numerics.table_max_points: 60000
+      numerics.contact_softening: 2.0e-06
+      # pH 5.5 reaches the primary minimum: its held contacts sink 3.4 % deep, beyond 0.1/3 (epd deck says so)
+      numerics.table_inner_overlap: 0.12
     axes:
       suspension.ph0:
       - 2.5
