@@ -119,6 +119,24 @@ def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():
         assert not any("BEYOND" in w for w in deck.warnings)
 
 
+def test_an_inertial_integrator_takes_no_preset_beyond_its_limits():
+    """The margin above 1x is overdamped explicit Euler's; with integrator dem every limit is hard (the tiny
+    scene with dem blew up at step 6 at 1.77x its limit, preset fast). An explicit dt_s above is refused."""
+    from epd.deck import build_deck
+
+    d = load_scene("paper_stable").to_dict()
+    d["integrator"] = {"style": "dem"}
+    d["numerics"] = {k: v for k, v in d["numerics"].items() if k != "dt_safety"}
+    base = build_deck(scene_from_dict(d))
+    for name in ("fast", "balanced"):
+        deck = build_deck(scene_from_dict({**d, "numerics": {**d["numerics"], "preset": name}}))
+        assert 0.97 * deck.dt_limit_s <= deck.dt_s <= deck.dt_limit_s == base.dt_limit_s
+        assert "the inertial integrator is unstable above its limits" in deck.text()
+        assert not any("BEYOND" in w for w in deck.warnings)
+    with pytest.raises(InputError, match="numerics.dt_s"):
+        build_deck(scene_from_dict({**d, "numerics": {**d["numerics"], "dt_s": 1.2 * base.dt_limit_s}}))
+
+
 def test_the_failure_message_names_dt_and_its_origin():
     from epd.run.diagnosis import diagnose
 

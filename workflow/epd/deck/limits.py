@@ -115,18 +115,23 @@ def _time_step(model: Model) -> None:
     which = min(limits, key=lambda k: limits[k]) if limits else ""
     dt = num["dt_s"]
     unstable = False
+    # the margin above 1x is overdamped explicit Euler's (stable to 2 gamma/k); an inertial integrator's limits
+    # are stability limits of its own (the dem tiny scene blew up within 6 steps at 1.77x), so all are hard
+    hard = set(model.dt_hard_limits) if model.overdamped else set(limits)
     if dt == "auto":
         if not math.isfinite(limit):
             dt = 1e-6
             notes.append("no stiff interaction: auto dt = 1e-6 s")
         else:
-            scaled = _scaled(num["dt_safety"], limits, model.dt_hard_limits)
+            scaled = _scaled(num["dt_safety"], limits, hard)
             binding = min(scaled, key=lambda k: scaled[k])
             dt = _round_down_2_digits(scaled[binding])
-            if num["dt_safety"] > 1 and binding in model.dt_hard_limits:
-                notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {binding} limit: a contact "
-                             "loaded by a reachable DLVO attraction rattles out of its primary minimum above it")
-    elif dt > (cap := min(_scaled(DT_SAFETY_MAX, limits, model.dt_hard_limits).values(), default=math.inf)):
+            if num["dt_safety"] > 1 and binding in hard:
+                why = ("a contact loaded by a reachable DLVO attraction rattles out of its primary minimum above it"
+                       if model.overdamped else "the inertial integrator is unstable above its limits (no overdamped "
+                       "margin)")
+                notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {binding} limit: {why}")
+    elif dt > (cap := min(_scaled(DT_SAFETY_MAX, limits, hard).values(), default=math.inf)):
         suggest = _round_down_2_digits(min(num["dt_safety"], 1.0) * limit)
         if not num["allow_unstable_dt"]:
             raise InputError("numerics.dt_s", dt, f"<= {cap:.3g} s ({cap / limit:.2g} x the limit {limit:.3g} s, "
