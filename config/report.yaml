@@ -421,7 +421,9 @@ report:
     text: 'The paper closes the ion inventory with its printed relation, which keeps the surface pH within about
       one unit of the bulk for the whole run; water equilibrium (every hydroxide produced stays in the Nernst layer)
       raises it past the isoelectric point within a fraction of a second. Arriving particles then turn negative
-      and are driven off the cathode, so no deposit forms at all, while the paper reports deposits under these conditions.
+      and are driven off the cathode, so no deposit forms at all, while the paper reports deposits under these conditions;
+      the particles passing the isoelectric point near the cathode lose their barrier and coagulate there (t_c in
+      the table).
       This report therefore argues for the paper''s closure as the one that reproduces its observations, and reads
       it as an effective description of a buffered, stirred or convected Nernst layer. Mg(OH)₂ precipitation is
       not modelled: with its solubility product {paper:ksp_mgoh2} it precipitates above pH ten or so at the electrolyte
