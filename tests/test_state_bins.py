@@ -79,7 +79,8 @@ def test_flat_ph_range_uses_one_bin():
     """No current: the pH cannot change, one state bin whatever numerics.state_bins says."""
     deck = _coag(state_bins=16)
     assert len(deck._model.bins) == 1  # here already by merging
-    effects = [e if e != "drift" else {"drift": {"field_V_m": 100.0}} for e in COAG["effects"]]
+    # without current there is no field to drift in (a given drift field would be ignored with electrolysis)
+    effects = [e for e in COAG["effects"] if e != "drift"]
     flat = deck_from("paper_coagulated", process={**COAG["process"], "current_density_mA_cm2": 0.0}, effects=effects,
                      numerics={**COAG["numerics"], "state_bins": 16, "state_merge_tolerance_kT": 0.0})
     assert len(flat._model.bins) == 1 and flat.table_report["n_tables"] == 1
