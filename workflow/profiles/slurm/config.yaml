@@ -13,6 +13,8 @@ rerun-incomplete: true
 show-failed-logs: true
 latency-wait: 30
 local-cores: 1
+# local rules' run: jobs in a thread of this process, not a fresh snakemake process apiece (see the local profile)
+force-use-threads: true
 set-resources:
   campaign_run_mpi:
     mpi: "srun --mpi=pmi2"
