@@ -42,8 +42,12 @@ campaigns:
       suspension.mg_mM: 8.0
       process.current_density_mA_cm2: 20.0
       process.duration_s: 1.5
+      seeds:
+      - 1
     seeds:
     - 1
+    - 2
+    - 3
     preset: accurate
     resources:
       run:
