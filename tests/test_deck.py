@@ -111,7 +111,11 @@ def test_dt_ten_times_over_limit_is_refused_with_limit_and_suggestion():
 
 def test_dem_limits():
     d = deck_of(["contact", "drag"], "dem")
-    assert "inertial drag 2m/gamma" in d.dt_limits and "inertial contact sqrt(m/k_Hertz)" in d.dt_limits
+    contact = [k for k in d.dt_limits if k.startswith("inertial contact")]
+    assert "inertial drag m/gamma" in d.dt_limits and len(contact) == 1 and contact[0].endswith("k_Hertz, with drag")
+    m, g = d._model.classes[0].mass, d._model.classes[0].gamma
+    assert d.dt_limits["inertial drag m/gamma"] == pytest.approx(m / g, rel=1e-12)
+    assert d.dt_limits[contact[0]] < m / g  # the contact mode with drag is stricter than the drag alone
 
 
 def test_overlapping_explicit_positions_are_refused():

@@ -120,8 +120,9 @@ def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():
 
 
 def test_an_inertial_integrator_takes_no_preset_beyond_its_limits():
-    """The margin above 1x is overdamped explicit Euler's; with integrator dem every limit is hard (the tiny
-    scene with dem blew up at step 6 at 1.77x its limit, preset fast). An explicit dt_s above is refused."""
+    """The margin above 1x is measured for overdamped Euler only; with integrator dem every limit is hard (before
+    the inertial limits included the drag, the tiny dem scene blew up at step 6 at preset fast). An explicit
+    dt_s above is refused."""
     from epd.deck import build_deck
 
     d = load_scene("paper_stable").to_dict()
@@ -130,8 +131,8 @@ def test_an_inertial_integrator_takes_no_preset_beyond_its_limits():
     base = build_deck(scene_from_dict(d))
     for name in ("fast", "balanced"):
         deck = build_deck(scene_from_dict({**d, "numerics": {**d["numerics"], "preset": name}}))
-        assert 0.97 * deck.dt_limit_s <= deck.dt_s <= deck.dt_limit_s == base.dt_limit_s
-        assert "the inertial integrator is unstable above its limits" in deck.text()
+        assert 0.9 * deck.dt_limit_s <= deck.dt_s <= deck.dt_limit_s == base.dt_limit_s  # 2 digits, rounded down
+        assert "the margin above 1x is measured for the overdamped integrator only" in deck.text()
         assert not any("BEYOND" in w for w in deck.warnings)
     with pytest.raises(InputError, match="numerics.dt_s"):
         build_deck(scene_from_dict({**d, "numerics": {**d["numerics"], "dt_s": 1.2 * base.dt_limit_s}}))

@@ -7,7 +7,8 @@ from epd.physics.contact import (
     hertz_force,
     hertz_overlap_for_force,
     hertz_stiffness,
-    inertial_dt_limits,
+    inertial_dt_limit,
+    inertial_stability_edge,
     overdamped_dt_limit,
 )
 from epd.physics.mobility import stokes_drag
@@ -39,6 +40,38 @@ def test_true_zro2_stiffness_needs_picosecond_steps():
     dt = overdamped_dt_limit(stokes_drag(420e-9), hertz_stiffness(d, e, r))
     assert 1e-13 < dt < 1e-10  # order of magnitude; depends on the overlap chosen
     m = 4 / 3 * np.pi * (420e-9) ** 3 * 5890
-    t_osc, t_drag = inertial_dt_limits(m, hertz_stiffness(d, e, r), stokes_drag(420e-9))
-    assert t_drag == pytest.approx(2 * 0.23e-6, rel=0.05)  # m/gamma = 0.23 us
-    assert t_osc < 1e-8  # ns: still 1e9 steps per second of deposition
+    assert inertial_dt_limit(m, 0.0, stokes_drag(420e-9)) == pytest.approx(0.23e-6, rel=0.05)  # m/gamma = 0.23 us
+    assert inertial_dt_limit(m, hertz_stiffness(d, e, r), stokes_drag(420e-9)) < 1e-8  # ns: 1e9 steps per second
+
+
+def _verlet_drag_spectral_radius(m, K, gamma, dt):
+    """Largest |eigenvalue| of one LAMMPS step (velocity Verlet, drag -gamma v in post_force on the half-step
+    velocity) for x'' = -(K/m) x - (gamma/m) x', built by stepping the unit states (x, v, f/m) once."""
+    cols = []
+    for x, v, f in np.eye(3):
+        vh = v + 0.5 * dt * f
+        x2 = x + dt * vh
+        f2 = -(K / m) * x2 - (gamma / m) * vh
+        cols.append([x2, vh + 0.5 * dt * f2, f2])
+    return max(abs(np.linalg.eigvals(np.array(cols).T)))
+
+
+@pytest.mark.parametrize("lam", [1.0, 2.0, 6.0, 8.0])
+@pytest.mark.parametrize("k", [1e-4, 2.5e-2, 1.0])
+def test_inertial_edge_is_where_lammps_step_turns_unstable(k, lam):
+    """The closed form against the step itself: spectral radius < 1 at 0.99 x the edge, > 1 at 1.01 x (1e-9)."""
+    m, g = 1.77e-15, 7.9e-9  # a 420 nm ZrO2 sphere in water: m/gamma = 0.22 us
+    edge = float(inertial_stability_edge(m, k, g, lam))
+    assert _verlet_drag_spectral_radius(m, lam * k, g, 0.99 * edge) < 1 - 1e-9
+    assert _verlet_drag_spectral_radius(m, lam * k, g, 1.01 * edge) > 1 + 1e-9
+    assert inertial_dt_limit(m, k, g, lam) == pytest.approx(0.5 * edge, rel=1e-15)
+
+
+def test_inertial_edge_limits():
+    """No stiffness: the explicit drag's 2m/gamma; no drag: undamped Verlet's 2 sqrt(m/K)."""
+    m, g, k = 1.77e-15, 7.9e-9, 2.5e-2
+    assert inertial_stability_edge(m, 0.0, g) == pytest.approx(2 * m / g, rel=1e-12)
+    assert inertial_stability_edge(m, k, 0.0, 6.0) == pytest.approx(2 * np.sqrt(m / (6 * k)), rel=1e-12)
+    # vectorised
+    np.testing.assert_allclose(inertial_stability_edge(m, np.array([0.0, k]), g),
+                               [inertial_stability_edge(m, 0.0, g), inertial_stability_edge(m, k, g)])

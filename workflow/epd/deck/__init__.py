@@ -30,7 +30,8 @@ Time step
 At build time dt is checked against the limits of the stiffest interaction (reported in the header):
 overdamped contact gamma/k_Hertz and DLVO restoring stiffness gamma/k (only a *restoring* slope,
 -dF/dh > 0, limits the stability of explicit steps; the attractive vdW slope only accelerates a fall
-into contact, where the Hertz limit applies); inertial sqrt(m/k) and 2 m/gamma; with thermal noise
+into contact, where the Hertz limit applies); inertial: half the edge of velocity Verlet with the drag in
+post_force, 2m/(gamma + sqrt(gamma^2 + 4 lambda k m)) (physics.contact.inertial_dt_limit); with thermal noise
 and DLVO, the well resolution sqrt(2 D dt) <= 1/(10 kappa_max), where a felt landscape has a barrier or a
 secondary well beyond 0.5 kT (effects/brownian.py ``debye_structure``). The Hertz stiffness is taken at the
 overlap where the Hertz force balances the largest compressive load: the drift/gravity push plus,

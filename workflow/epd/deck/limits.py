@@ -72,7 +72,7 @@ def _time_step(model: Model) -> None:
     num = d["numerics"]
     T = d["suspension"]["temperature_K"]
     gmin = min(c.gamma for c in model.classes)
-    mmin = min(c.mass for c in model.classes)
+    small = min(model.classes, key=lambda c: c.mass)  # the largest K/m and gamma/m: the strictest inertial limit
     limits: dict[str, float] = {}
     model.dt_notes = notes = []
     push = float(sum(e.max_load_N(model) for e in model.effects))
@@ -83,7 +83,8 @@ def _time_step(model: Model) -> None:
             if model.overdamped:
                 limits["overdamped electrode DLVO stiffness gamma/k"] = float(contact.overdamped_dt_limit(gmin, k_w))
             else:
-                limits["inertial electrode DLVO sqrt(m/k)"] = float(np.sqrt(mmin / k_w))
+                limits["inertial electrode DLVO stiffness, with drag"] = float(
+                    contact.inertial_dt_limit(small.mass, k_w, small.gamma))
     k_dlvo, f_att, f_rep = (0.0, 0.0, 0.0)
     reachable = True
     if model.has_tables:
@@ -92,7 +93,8 @@ def _time_step(model: Model) -> None:
             if model.overdamped:
                 limits["overdamped DLVO restoring stiffness gamma/k"] = float(contact.overdamped_dt_limit(gmin, k_dlvo))
             else:
-                limits["inertial DLVO sqrt(m/k)"] = float(np.sqrt(mmin / k_dlvo))
+                limits["inertial DLVO restoring stiffness, with drag"] = float(
+                    contact.inertial_dt_limit(small.mass, k_dlvo, small.gamma))
         if f_rep > push:
             reachable = False  # the primary minimum is reachable if any state bin has no barrier above BARRIER_KT
             c_min = min(model.classes, key=lambda c: c.radius_m).index
@@ -115,8 +117,8 @@ def _time_step(model: Model) -> None:
     which = min(limits, key=lambda k: limits[k]) if limits else ""
     dt = num["dt_s"]
     unstable = False
-    # the margin above 1x is overdamped explicit Euler's (stable to 2 gamma/k); an inertial integrator's limits
-    # are stability limits of its own (the dem tiny scene blew up within 6 steps at 1.77x), so all are hard
+    # every limit is half the linear stability edge of its mode, in both integrators; the margin above 1x is
+    # measured for overdamped Euler only (the study's 2x runs), so an inertial integrator's limits are all hard
     hard = set(model.dt_hard_limits) if model.overdamped else set(limits)
     if dt == "auto":
         if not math.isfinite(limit):
@@ -128,8 +130,7 @@ def _time_step(model: Model) -> None:
             dt = _round_down_2_digits(scaled[binding])
             if num["dt_safety"] > 1 and binding in hard:
                 why = ("a contact loaded by a reachable DLVO attraction rattles out of its primary minimum above it"
-                       if model.overdamped else "the inertial integrator is unstable above its limits (no overdamped "
-                       "margin)")
+                       if model.overdamped else "the margin above 1x is measured for the overdamped integrator only")
                 notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {binding} limit: {why}")
     elif dt > (cap := min(_scaled(DT_SAFETY_MAX, limits, hard).values(), default=math.inf)):
         suggest = _round_down_2_digits(min(num["dt_safety"], 1.0) * limit)

@@ -82,7 +82,6 @@ class Contact(Effect):
         T = d["suspension"]["temperature_K"]
         amin = min(c.radius_m for c in model.classes)
         gmin = min(c.gamma for c in model.classes)
-        mmin = min(c.mass for c in model.classes)
         thermal = K_B * T / (amin * 1e-2)
         load = loads.push_N + (loads.pair_attraction_N if loads.pair_reachable else 0.0) + thermal
         load_w = loads.push_N + (loads.wall_attraction_N if loads.wall_reachable else 0.0) + thermal
@@ -133,7 +132,13 @@ class Contact(Effect):
         elif model.overdamped:
             name, lim = "overdamped contact gamma/k_Hertz", float(contact.overdamped_dt_limit(gmin, k_c))
         else:
-            name, lim = "inertial contact sqrt(m/k_Hertz)", float(np.sqrt(mmin / k_c))
+            # velocity Verlet with the drag in post_force: half its stability edge for the stiffest mode, the
+            # close-packed cluster's where contacts are bonded (a bonded pair at 1.1x its edge rattles out of
+            # contact, at 0.8x stays: tests/test_inertial_stability.py)
+            small = min(model.classes, key=lambda c: c.mass)
+            lam = contact.LATTICE_STIFFNESS_EIGENVALUE[d["domain"]["dimension"]] if bonded else 2.0
+            name = f"inertial contact {'cluster' if bonded else 'pair'} mode {lam:g} k_Hertz, with drag"
+            lim = float(contact.inertial_dt_limit(small.mass, k_c, small.gamma, lam))
         if bonded:
             # a contact loaded by a reachable DLVO attraction (held at h_min) rattles out of its primary minimum
             # above this limit: measured at 1.73x (tests/test_well_resolution.py), most pairs bounced 5-10 nm out

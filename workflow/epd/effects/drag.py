@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..physics import contact
 from .base import Effect
 
 
@@ -34,4 +35,5 @@ class Drag(Effect):
     def dt_limits(self, model, loads) -> dict[str, float]:
         if model.overdamped:
             return {}
-        return {"inertial drag 2m/gamma": 2.0 * min(c.mass for c in model.classes) / max(c.gamma for c in model.classes)}
+        # half the explicit drag's edge 2m/gamma (physics.contact.inertial_dt_limit with no stiffness)
+        return {"inertial drag m/gamma": min(float(contact.inertial_dt_limit(c.mass, 0.0, c.gamma)) for c in model.classes)}

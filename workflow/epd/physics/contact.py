@@ -72,7 +72,25 @@ def overdamped_lattice_dt_limit(gamma, stiffness, dimension: int):
     return 2.0 * np.asarray(gamma, dtype=float) / (lam * np.asarray(stiffness, dtype=float))
 
 
-def inertial_dt_limits(mass, stiffness, gamma):
-    """Inertial step limits (s): (sqrt(m/k), the oscillator limit; 2m/gamma, explicit drag stability)."""
+def inertial_stability_edge(mass, stiffness, gamma, eigenvalue=2.0):
+    """Linear stability edge (s) of the inertial step as LAMMPS runs it: velocity Verlet (fix nve/sphere) with
+    the Stokes drag -gamma v added in post_force (fix viscous or fix langevin), which sees the half-step velocity.
+
+    For a mode of stiffness K = eigenvalue * k on a mass m the step maps (x_n, v_{n-1/2}) by
+    [[1 - w, 1 - c], [-w, 1 - c]], w = K dt^2/m, c = gamma dt/m; it is stable (Jury) for c < 2 and
+    w < 4 - 2c, i.e. below dt_e = 4 m / (gamma + sqrt(gamma^2 + 4 K m)). Limits: K -> 0 gives the explicit
+    drag's 2 m/gamma, gamma -> 0 Verlet's 2 sqrt(m/K). The drag makes the edge stricter than either: with the
+    Fig. 3 contact (m/gamma = 0.23 us, sqrt(m/k) = 0.28 us) a bonded pair's edge is 0.93 sqrt(m/k), not
+    sqrt(2) sqrt(m/k). ``eigenvalue``: 2 for a pair (relative coordinate of two equal particles), 6 / 8 for a
+    close-packed cluster in 2D / 3D (:data:`LATTICE_STIFFNESS_EIGENVALUE`).
+    """
     m = np.asarray(mass, dtype=float)
-    return np.sqrt(m / np.asarray(stiffness, dtype=float)), 2.0 * m / np.asarray(gamma, dtype=float)
+    g = np.asarray(gamma, dtype=float)
+    K = np.asarray(eigenvalue, dtype=float) * np.asarray(stiffness, dtype=float)
+    return 4.0 * m / (g + np.sqrt(g * g + 4.0 * K * m))
+
+
+def inertial_dt_limit(mass, stiffness, gamma, eigenvalue=2.0):
+    """The inertial step limit (s): half :func:`inertial_stability_edge`, as gamma/k is half overdamped Euler's
+    edge 2 gamma/k (so a limit means the same in both integrators). stiffness 0 gives m/gamma."""
+    return 0.5 * inertial_stability_edge(mass, stiffness, gamma, eigenvalue)
