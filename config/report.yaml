@@ -508,10 +508,13 @@ report:
     campaign: fig3
     accurate: fig3_accurate
     text: 'The Fig. 3 runs use the balanced preset. The same three points at the accurate preset (half the smallest
-      time-step limit, the callback ten times as often) are the reference of the accuracy study; the differences
-      here are between the balanced replica means and the accurate run of the first seed, to be read against
-      the seed-to-seed spread of the balanced replicas in the Fig. 3 section. Where the contacts in the primary
-      minimum set the time step (the coagulated point), balanced runs at that hard limit and accurate at half of it.'
+      time-step limit, the callback ten times as often) are the reference of the accuracy study. The stable and
+      flocculated points have three accurate replicas, the seeds of the balanced ones, so each difference of
+      replica means is also given over its standard error: below two, the presets agree within the seed-to-seed
+      noise. The coagulated point has one accurate run (its time step is half the hard contact limit, a run takes
+      over an hour here), so its differences are to be read against the spread of the balanced replicas in the
+      Fig. 3 section. Where the contacts in the primary minimum set the time step (the coagulated point), balanced
+      runs at that hard limit and accurate at half of it.'
   - id: differences
     kind: differences
     title: Where our results and the paper's differ, and why

@@ -1,5 +1,5 @@
 # The reproduction report at test size (tests/test_report.py): the sections of config/report.yaml on
-# 30-particle scenes of 2 ms (config/scenes/tiny.yaml), 28 runs. Not physics: the machinery end to end.
+# 30-particle scenes of 2 ms (config/scenes/tiny.yaml), 31 runs. Not physics: the machinery end to end.
 #   .venv/bin/snakemake report --profile workflow/profiles/local --configfile config/report_tiny.yaml
 scenes: []
 campaigns:
@@ -17,7 +17,7 @@ campaigns:
       - {label: stable}
       - {label: flocculated, suspension.mg_mM: 0.5}
       - {label: coagulated, suspension.mg_mM: 8.0}
-    seeds: [1]
+    seeds: [1, 2]
     preset: accurate
   rt_fig4a:
     base_scene: config/scenes/tiny.yaml

@@ -60,11 +60,16 @@ def _stat(stat, vals, refs=None, match=None):
         assert all(v == got[0] for v in got), f"runs disagree on a 'value': {got}"
         return got[0] if got else None
     xs = [float(v) for v in vals if isinstance(v, (int, float)) and not isinstance(v, bool)]
-    if stat in ("mean_diff", "abs_mean_diff", "ratio_of_means"):
+    if stat in ("mean_diff", "abs_mean_diff", "ratio_of_means", "diff_in_se"):
         ys = [float(v) for v in refs if isinstance(v, (int, float))]
         if not xs or not ys:
             return None
         a, b = sum(xs) / len(xs), sum(ys) / len(ys)
+        if stat == "diff_in_se":
+            if min(len(xs), len(ys)) < 2:
+                return None
+            se = math.sqrt(statistics.variance(xs) / len(xs) + statistics.variance(ys) / len(ys))
+            return abs(a - b) / se if se else None
         return {"mean_diff": a - b, "abs_mean_diff": abs(a - b), "ratio_of_means": a / b if b else None}[stat]
     if not xs:
         return None
@@ -168,7 +173,7 @@ def test_tiny_report_numbers_come_from_the_runs_of_this_invocation(tiny):
     assert len(measured) > 100
     used = {r for e in measured for r in e["runs"] + e.get("runs_ref", [])}
     assert used <= set(raw), "a number names a run that is not a run folder of this invocation"
-    assert len(used) == len(raw) == 28  # every run of the tiny config is used
+    assert len(used) == len(raw) == 31  # every run of the tiny config is used
     for e in numbers["numbers"]:
         check_entry(e, lambda rid, q: _lookup(raw[rid], q.split(".")))
     # paper numbers appear with their source, and the Fig. 3 distances are ours minus the paper's
@@ -197,7 +202,7 @@ def test_tiny_report_has_every_section_figure_and_summary(tiny):
     # summaries: one per run, copied from its run folder
     raw = _raw_files(tiny)
     summaries = [json.loads(p.read_text()) for p in (tiny / "docs/reproduction/data/runs").rglob("*.json")]
-    assert len(summaries) == 28
+    assert len(summaries) == 31
     for s in summaries:
         r = raw[s["run_id"]]
         assert s["scene_sha256"] == r["run"]["scene_sha256"] and s["run"]["wall_time_s"] == r["run"]["wall_time_s"]
@@ -302,3 +307,14 @@ def test_committed_report_numbers_come_from_its_data():
         for r in e.get("runs", []) + e.get("runs_ref", []):
             assert r in summaries, f"{e['id']}: run {r} has no summary in docs/reproduction/data"
         check_entry(e, lambda rid, q: _lookup(summaries[rid], q.split(".")))
+
+
+def test_difference_in_standard_errors():
+    """diff_in_se: |mean - mean_ref| / sqrt(s^2/n + s_ref^2/n_ref) (Welch), null with a single run on a side."""
+    from epd.report.numbers import compute
+
+    assert compute("diff_in_se", [1.0, 2.0, 3.0], [2.0, 3.0, 4.0]) == pytest.approx(1 / math.sqrt(2 / 3), rel=1e-12)
+    assert compute("diff_in_se", [1.0, 2.0, None, 3.0], [4.0, 6.0]) == pytest.approx(3 / math.sqrt(1 / 3 + 2 / 2))
+    assert compute("diff_in_se", [1.0, 2.0], [4.0]) is None  # one reference run: no spread to judge by
+    assert compute("diff_in_se", [1.0, 1.0], [1.0, 1.0]) is None  # no spread at all
+    assert _stat("diff_in_se", [1.0, 2.0, 3.0], [2.0, 3.0, 4.0]) == compute("diff_in_se", [1.0, 2.0, 3.0], [2.0, 3.0, 4.0])

@@ -375,7 +375,8 @@ def section_settings(ctx: Ctx, sec: dict, i: int) -> str:
     pb = {_label(p): runs for p, runs in ctx.points(b, f"report.sections[{i}].accurate")}
     ma, mb = ctx.manifests[a], ctx.manifests[b]
     head = ["point", f"dt (s), `{ma.get('preset')}`", f"dt (s), `{mb.get('preset')}`", "state agrees",
-            "packing: abs. difference", "order: abs. difference", "t_c: abs. difference (s)", "wall time ratio"]
+            "packing: abs. difference", "packing: difference / s.e.", "order: abs. difference",
+            "order: difference / s.e.", "t_c: abs. difference (s)", "wall time ratio"]
     body = []
     for p, runs in pa:
         lab = _label(p)
@@ -388,13 +389,18 @@ def section_settings(ctx: Ctx, sec: dict, i: int) -> str:
                      N.stat("value", "run.dt_s", ref, ".3g", f"{lab}: dt (reference)"), agree,
                      N.stat("abs_mean_diff", "analysis.final.packing_density", runs, ".3f",
                             f"{lab}: packing error vs the reference preset", runs_ref=ref),
+                     N.stat("diff_in_se", "analysis.final.packing_density", runs, ".2g",
+                            f"{lab}: packing difference in standard errors", runs_ref=ref),
                      N.stat("abs_mean_diff", _order_metric(None, dim), runs, ".3f",
                             f"{lab}: order error vs the reference preset", runs_ref=ref),
+                     N.stat("diff_in_se", _order_metric(None, dim), runs, ".2g",
+                            f"{lab}: order difference in standard errors", runs_ref=ref),
                      N.stat("abs_mean_diff", "analysis.t_c_s", runs, ".3g", f"{lab}: t_c error", runs_ref=ref),
                      N.stat("ratio_of_means", "run.wall_time_s", runs, ".2f", f"{lab}: wall time ratio", runs_ref=ref)])
     return "\n".join([f"Chosen: `{a}` (preset `{ma.get('preset')}`); reference: `{b}` (preset "
-                      f"`{mb.get('preset')}`). Differences are between replica means; the wall time ratio is "
-                      "chosen / reference.", "", _table(head, body), ""])
+                      f"`{mb.get('preset')}`). Differences are between replica means; a difference / s.e. is the "
+                      "difference over its standard error `sqrt(s²/n + s_ref²/n_ref)` (n/a with a single run on "
+                      "either side); the wall time ratio is chosen / reference.", "", _table(head, body), ""])
 
 
 def section_cost(ctx: Ctx, sec: dict, i: int) -> str:

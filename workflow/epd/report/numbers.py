@@ -10,7 +10,8 @@ them from the runs' files alone:
   ``benchmark.run.<col>`` / ``benchmark.analyze.<col>`` (the Snakemake benchmark TSV of the run's jobs);
 - ``stat``: ``mean``, ``std`` (sample, n >= 2), ``min``, ``max``, ``median``, ``sum``, ``value`` (all
   runs agree), ``n`` (runs), ``count`` (runs whose value equals ``match``), ``mean_diff`` / ``abs_mean_diff``
-  / ``ratio_of_means`` (against the runs ``runs_ref``);
+  / ``ratio_of_means`` / ``diff_in_se`` (against the runs ``runs_ref``; ``diff_in_se`` is |mean - mean_ref| over
+  its standard error sqrt(s^2/n + s_ref^2/n_ref), Welch's, null unless both sides have two runs or more);
 - the rendered value is ``scale * stat + offset``, formatted with ``fmt`` (a format spec) into ``text``.
 
 Statistics skip runs whose value is null (e.g. no deposit band): ``n`` and ``count`` count all runs.
@@ -27,7 +28,7 @@ from ..errors import InputError
 
 NA = "n/a"
 STATS = ("mean", "std", "min", "max", "median", "sum", "value", "n", "count", "mean_diff", "abs_mean_diff",
-         "ratio_of_means")
+         "ratio_of_means", "diff_in_se")
 
 #: what counts as a number in prose: digits not glued to letters, digits or "_" (psi6, 3D, 4a and run ids
 #: are names), outside figure/equation references; the test has its own copy of this rule on purpose
@@ -72,11 +73,16 @@ def compute(stat: str, values: list, ref_values: list | None = None, match=None)
         vs = [v for v in values if v is not None]
         return vs[0] if vs else None
     xs = _num(values)
-    if stat in ("mean_diff", "abs_mean_diff", "ratio_of_means"):
+    if stat in ("mean_diff", "abs_mean_diff", "ratio_of_means", "diff_in_se"):
         ys = _num(ref_values or [])
         if not xs or not ys:
             return None
         a, b = statistics.fmean(xs), statistics.fmean(ys)
+        if stat == "diff_in_se":
+            if len(xs) < 2 or len(ys) < 2:
+                return None
+            se = math.sqrt(statistics.variance(xs) / len(xs) + statistics.variance(ys) / len(ys))
+            return abs(a - b) / se if se > 0 else None
         if stat == "ratio_of_means":
             return a / b if b else None
         return abs(a - b) if stat == "abs_mean_diff" else a - b
