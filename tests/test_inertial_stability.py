@@ -12,13 +12,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import yaml
+from lammps_helpers import setup_commands
 
 from epd.deck import build_deck
 from epd.lammps_runtime import new_lammps
 from epd.physics import contact
 from epd.scene import SCENES_DIR, scene_from_dict
-
-from lammps_helpers import setup_commands
 
 pytestmark = pytest.mark.lammps
 

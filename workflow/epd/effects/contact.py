@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from ..constants import K_B
 from ..errors import InputError
 from ..fields import F

@@ -374,7 +374,8 @@ def section_settings(ctx: Ctx, sec: dict, i: int) -> str:
     pa = ctx.points(a, f"report.sections[{i}].campaign")
     pb = {_label(p): runs for p, runs in ctx.points(b, f"report.sections[{i}].accurate")}
     ma, mb = ctx.manifests[a], ctx.manifests[b]
-    head = ["point", f"dt (s), `{ma.get('preset')}`", f"dt (s), `{mb.get('preset')}`", "state agrees",
+    pa_name, pb_name = (f"preset `{m['preset']}`" if m.get("preset") else "no preset" for m in (ma, mb))
+    head = ["point", f"dt (s), {pa_name}", f"dt (s), {pb_name}", "state agrees",
             "packing: abs. difference", "packing: difference / s.e.", "order: abs. difference",
             "order: difference / s.e.", "t_c: abs. difference (s)", "wall time ratio"]
     body = []
@@ -397,10 +398,10 @@ def section_settings(ctx: Ctx, sec: dict, i: int) -> str:
                             f"{lab}: order difference in standard errors", runs_ref=ref),
                      N.stat("abs_mean_diff", "analysis.t_c_s", runs, ".3g", f"{lab}: t_c error", runs_ref=ref),
                      N.stat("ratio_of_means", "run.wall_time_s", runs, ".2f", f"{lab}: wall time ratio", runs_ref=ref)])
-    return "\n".join([f"Chosen: `{a}` (preset `{ma.get('preset')}`); reference: `{b}` (preset "
-                      f"`{mb.get('preset')}`). Differences are between replica means; a difference / s.e. is the "
-                      "difference over its standard error `sqrt(s²/n + s_ref²/n_ref)` (n/a with a single run on "
-                      "either side); the wall time ratio is chosen / reference.", "", _table(head, body), ""])
+    return "\n".join([f"Chosen: `{a}` ({pa_name}); reference: `{b}` ({pb_name}). Differences are between replica "
+                      "means; a difference / s.e. is the difference over its standard error "
+                      "`sqrt(s²/n + s_ref²/n_ref)` (n/a with a single run on either side); the wall time ratio is "
+                      "chosen / reference.", "", _table(head, body), ""])
 
 
 def section_cost(ctx: Ctx, sec: dict, i: int) -> str:
