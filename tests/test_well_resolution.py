@@ -18,6 +18,7 @@ from lammps_helpers import setup_commands
 
 from epd.deck import build_deck
 from epd.effects.brownian import STRUCTURE_KT, debye_structure
+from epd.errors import InputError
 from epd.lammps_runtime import new_lammps
 from epd.pair_potential import FeltLandscape
 from epd.scene import load_scene, scene_from_dict
@@ -105,6 +106,19 @@ def test_structure_threshold_on_synthetic_landscapes():
     assert "barrier" in debye_structure(land(barrier=20.0))
     assert "secondary well -0.6" in debye_structure(land(barrier=-2.0, sec=-0.6))
     assert STRUCTURE_KT == 0.5
+
+
+def test_the_well_resolution_limit_grows_as_the_square_of_its_factor():
+    """numerics.well_resolution_debye f: sqrt(2 D dt) <= f/kappa, so the limit is f^2/(2 D kappa^2)."""
+    d = load_scene("paper_flocculated").to_dict()
+    limits = {}
+    for f in (0.1, 0.2):
+        d["numerics"]["well_resolution_debye"] = f
+        deck = build_deck(scene_from_dict(d))
+        limits[f] = deck.dt_limits[f"DLVO well resolution sqrt(2 D dt) <= {f:g}/kappa"]
+    assert limits[0.2] == pytest.approx(4 * limits[0.1], rel=1e-12)
+    with pytest.raises(InputError, match="numerics.well_resolution_debye"):
+        scene_from_dict({**d, "numerics": {**d["numerics"], "well_resolution_debye": 2.0}})
 
 
 @pytest.mark.parametrize("name, applied", [("paper_stable", True), ("paper_flocculated", True),

@@ -127,6 +127,9 @@ SCHEMA: dict[str, dict[str, Field]] = {
                                       "unmerged one by at most this at every gap (0: no merging; a flat pH range "
                                       "gives one bin)", "kT", 0.0, 100.0),
         "callback_interval": F("int", 100, "steps between electrolysis callbacks", "steps", 1, 1000000),
+        "well_resolution_debye": F("float", 0.1, "the noise step resolves the DLVO well: sqrt(2 D dt) <= this / "
+                                   "kappa, where a felt landscape has a barrier or a secondary well (the limit grows "
+                                   "as its square)", "1/kappa", 0.01, 1.0),
         "seed": F("int", 12345, "random seed (placement, noise)", "", 1, 2**31 - 1),
         "min_gap_nm": F("float", 5.0, "smallest surface gap between initially placed particles", "nm", 0, 1e4),
         "neighbor_skin_nm": F("float", 50.0, "neighbor-list skin", "nm", 1, 1e5),

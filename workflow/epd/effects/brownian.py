@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from .base import Effect
 
-WELL_RESOLUTION = 0.1  # sqrt(2 D dt) <= this / kappa_max: the noise step resolves the DLVO well
 #: Debye-scale structure that needs the well resolution: a barrier (above the lowest energy beyond it) or a
 #: secondary well deeper than this (kT). Below kT/2 a feature changes the Boltzmann weight by < e^0.5 and holds a
 #: particle no longer than free diffusion across it (Kramers: residence ~ exp(depth/kT)); the analysis calls a well
@@ -55,13 +54,14 @@ class Brownian(Effect):
         """The well resolution, where a felt landscape has a barrier or a secondary well (``debye_structure``)."""
         if not model.has_tables:
             return {}
+        res = model.data["numerics"]["well_resolution_debye"]
         n = len(loads.landscapes)
         if n and not any(debye_structure(land) for land in loads.landscapes):
             model.dt_notes.append(
-                f"DLVO well resolution sqrt(2 D dt) <= {WELL_RESOLUTION:g}/kappa not applied: none of the {n} felt "
+                f"DLVO well resolution sqrt(2 D dt) <= {res:g}/kappa not applied: none of the {n} felt "
                 f"landscape{'s' * (n != 1)} has a barrier or a secondary well beyond {STRUCTURE_KT:g} kT (the wells "
                 "at contact are resolved by the contact limits)")
             return {}
         kmax = max(b.kappa_per_m for b in model.bins)
         dmax = max(c.D for c in model.classes)
-        return {"DLVO well resolution sqrt(2 D dt) <= 0.1/kappa": (WELL_RESOLUTION / kmax) ** 2 / (2.0 * dmax)}
+        return {f"DLVO well resolution sqrt(2 D dt) <= {res:g}/kappa": (res / kmax) ** 2 / (2.0 * dmax)}
