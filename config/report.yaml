@@ -53,6 +53,47 @@ campaigns:
       run:
         runtime_min: 480
         mem_mb: 3000
+  fig3_soft:
+    description: 'The Fig. 3 coagulated point with a contact six times softer (the model choice that would triple
+      its time step, which the contacts in the primary minimum set)'
+    base_scene: fig3_stable
+    set:
+      numerics.contact_softening: 3.3e-07
+      numerics.table_inner_overlap: 0.2
+    points:
+    - label: coagulated
+      suspension.mg_mM: 8.0
+      process.current_density_mA_cm2: 20.0
+      process.duration_s: 1.5
+    seeds:
+    - 1
+    - 2
+    - 3
+    preset: balanced
+    resources:
+      run:
+        runtime_min: 120
+        mem_mb: 3000
+  fig3_coarse_well:
+    description: 'The Fig. 3 stable and flocculated points with the DLVO well resolved at twice the noise step
+      (numerics.well_resolution_debye 0.2: four times the time-step limit the well sets)'
+    base_scene: fig3_stable
+    set:
+      numerics.well_resolution_debye: 0.2
+    points:
+    - label: stable
+    - label: flocculated
+      suspension.mg_mM: 0.5
+      process.current_density_mA_cm2: 1.5
+    seeds:
+    - 1
+    - 2
+    - 3
+    preset: balanced
+    resources:
+      run:
+        runtime_min: 120
+        mem_mb: 3000
   fig4a:
     description: 'Fig. 4a: Mg(OH)2 concentration at pH 4, 0.2 mA/cm2, 2 s'
     base_scene: paper_stable
@@ -515,6 +556,25 @@ report:
       over an hour here), so its differences are to be read against the spread of the balanced replicas in the
       Fig. 3 section. Where the contacts in the primary minimum set the time step (the coagulated point), balanced
       runs at that hard limit and accurate at half of it.'
+  - id: settings_coarse_well
+    kind: settings
+    title: A coarser resolution of the DLVO well on the stable and flocculated Fig. 3 points
+    campaign: fig3_coarse_well
+    accurate: fig3_accurate
+    text: 'The stable and flocculated points take the time step that resolves the DLVO well with the noise step
+      (sqrt(2 D dt) below a fraction of the Debye length). Here that fraction is {paper:well_resolution_coarse}
+      instead of {paper:well_resolution_default} (the limit grows as its square), at the balanced preset otherwise,
+      against the three accurate replicas of the same seeds: whether the well needs the finer resolution.'
+  - id: settings_softer
+    kind: settings
+    title: A softer contact on the coagulated Fig. 3 point
+    campaign: fig3_soft
+    accurate: fig3
+    text: 'The coagulated point is the Fig. 3 triplet''s most costly: its time step is the hard limit of close-packed
+      contacts in the primary minimum, which grows as the contact softens. Here the contact softening is
+      {paper:softening_softer} instead of {paper:softening_report} (tables from deeper overlaps, as the held Hertz
+      overlap triples), three replicas of the same seeds at the balanced preset, against the Fig. 3 runs: the
+      model choice that would be needed to bring the triplet near its time goal (README, Accuracy and cost).'
   - id: differences
     kind: differences
     title: Where our results and the paper's differ, and why
