@@ -562,7 +562,7 @@ report:
     campaign: fig3_coarse_well
     accurate: fig3_accurate
     text: 'The stable and flocculated points take the time step that resolves the DLVO well with the noise step
-      (sqrt(2 D dt) below a fraction of the Debye length). Here that fraction is {paper:well_resolution_coarse}
+      (its root-mean-square length below a fraction of the Debye length). Here that fraction is {paper:well_resolution_coarse}
       instead of {paper:well_resolution_default} (the limit grows as its square), at the balanced preset otherwise,
       against the three accurate replicas of the same seeds: whether the well needs the finer resolution.'
   - id: settings_softer

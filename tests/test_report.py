@@ -318,3 +318,17 @@ def test_difference_in_standard_errors():
     assert compute("diff_in_se", [1.0, 2.0], [4.0]) is None  # one reference run: no spread to judge by
     assert compute("diff_in_se", [1.0, 1.0], [1.0, 1.0]) is None  # no spread at all
     assert _stat("diff_in_se", [1.0, 2.0, 3.0], [2.0, 3.0, 4.0]) == compute("diff_in_se", [1.0, 2.0, 3.0], [2.0, 3.0, 4.0])
+
+
+def test_a_literal_number_in_prose_is_refused_before_any_run():
+    """check_config (called when the Snakefile is read) refuses prose with a literal number, naming the field."""
+    from epd.errors import InputError
+    from epd.report.build import check_config
+
+    ok = {"sections": [{"id": "a", "kind": "settings", "campaign": "x", "accurate": "y", "text": "three seeds"}]}
+    check_config(ok)
+    bad = {"sections": [{**ok["sections"][0], "text": "sqrt(2 D dt) below a tenth"}]}
+    with pytest.raises(InputError, match=r"report.sections\[0\].text: '2' is not allowed"):
+        check_config(bad)
+    with pytest.raises(InputError, match="report.intro"):
+        check_config({**ok, "intro": "from 74 runs"})

@@ -8,9 +8,14 @@
 if "report" in config:
     import glob
 
+    from epd.report.build import check_config as _check_report_config
     from epd.report.build import report_campaigns as _report_campaigns
 
     REPORT = config["report"]
+    try:  # before any run: a bad section would otherwise fail only when the page is built, after them
+        _check_report_config(REPORT)
+    except InputError as exc:
+        raise WorkflowError(f"config: {exc}") from None
     REPORT_MD = REPORT.get("output", "docs/reproduction.md")
     REPORT_DIR = os.path.splitext(REPORT_MD)[0]
     REPORT_DATA = f"{REPORT_DIR}/data"

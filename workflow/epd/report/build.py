@@ -23,7 +23,7 @@ from ..errors import InputError
 from ..provenance import git_state
 from . import figures
 from .boundaries import find_brackets
-from .numbers import NA, Numbers, resolve
+from .numbers import NA, Numbers, check_prose, resolve
 
 TEMPLATE = Path(__file__).resolve().parents[2] / "report" / "reproduction" / "report.md"
 KINDS = ("fig3", "phase_diagram", "compare", "settings", "differences", "cost")
@@ -451,6 +451,11 @@ def check_config(report: dict) -> None:
             raise InputError(f"report.sections[{i}].campaign", None, "the campaign of the section")
         if kind == "settings" and "accurate" not in sec:
             raise InputError(f"report.sections[{i}].accurate", None, "the reference (accurate preset) campaign")
+        for key in ("paper", "text"):  # refused here, before any run, not when the page is built after them
+            if sec.get(key):
+                check_prose(" ".join(str(sec[key]).split()), f"report.sections[{i}].{key}")
+    if report.get("intro"):
+        check_prose(" ".join(str(report["intro"]).split()), "report.intro")
 
 
 def report_campaigns(report: dict) -> list[str]:

@@ -42,6 +42,14 @@ def number_tokens(text: str) -> list[str]:
     return _TOKEN.findall(_REFS.sub("", text))
 
 
+def check_prose(text: str, field: str) -> None:
+    """Refuse config prose holding a literal number (InputError naming ``field`` and the number)."""
+    toks = number_tokens(text)
+    if toks:
+        raise InputError(field, toks[0], "prose without literal numbers: write {paper:KEY} for a paper number "
+                         "(config/report_paper.yaml); measured numbers come from the runs")
+
+
 def resolve(summary: dict, quantity: str):
     """The value of ``quantity`` (dotted path) in a run summary; None where it is missing or null."""
     cur = summary
@@ -151,10 +159,7 @@ class Numbers:
 
     def prose(self, text: str, field: str) -> str:
         """Config prose with its ``{paper:KEY}`` placeholders filled; a literal number is refused."""
-        toks = number_tokens(text)
-        if toks:
-            raise InputError(field, toks[0], "prose without literal numbers: write {paper:KEY} for a paper number "
-                             "(config/report_paper.yaml); measured numbers come from the runs")
+        check_prose(text, field)
         return re.sub(r"\{paper:([A-Za-z0-9_]+)\}", lambda m: self.paper(m.group(1)), text)
 
 
