@@ -22,6 +22,7 @@ plot pareto.png (cost vs worst error/spread) and README_table.md (the table for 
     .venv/bin/python benchmarks/accuracy_study.py --full -j 2      # every knob, 4 seeds, 300 particles
     .venv/bin/python benchmarks/accuracy_study.py --tiny           # seconds: the test suite runs this
     .venv/bin/python benchmarks/accuracy_study.py --report         # tables and plot from the runs so far
+    .venv/bin/python benchmarks/accuracy_study.py --full --settings 0.2/kappa   # one knob (and the references)
 """
 
 from __future__ import annotations
@@ -72,6 +73,7 @@ KNOBS = [
     ("callback_interval", "100", {"numerics": {"callback_interval": 100}}),
     ("callback_interval", "1000", {"numerics": {"callback_interval": 1000}}),
     ("noise", "rng uniform", {"rng": "uniform"}),
+    ("well_resolution", "0.2/kappa", {"numerics": {"well_resolution_debye": 0.2}}),
     ("h_min", "4 nm", {"numerics": {"h_min_nm": 4.0}}),
     ("h_min", "1 nm", {"numerics": {"h_min_nm": 1.0}}),
     ("cutoff", "edl_cutoff_debye 5", {"numerics": {"edl_cutoff_debye": 5.0}}),
@@ -217,8 +219,15 @@ def run_in_child(spec: dict, runs: Path) -> dict:
 
 # -- the study --------------------------------------------------------------------------------
 
-def specs(size: str, states) -> list[dict]:
+def specs(size: str, states, only=None) -> list[dict]:
+    """The runs of a study size: references first, then each knob seed by seed; ``only``: those setting labels."""
     allowed = {"reduced": REDUCED_KNOBS, "tiny": list(TINY_KNOBS), "full": [k[1] for k in KNOBS]}[size]
+    if only:
+        unknown = sorted(set(only) - {k[1] for k in KNOBS})
+        if unknown:
+            raise SystemExit(f"accuracy_study: --settings: {unknown[0]!r} is not a setting; one of: "
+                             + ", ".join(repr(k[1]) for k in KNOBS))
+        allowed = [k for k in allowed if k in only] + [k for k in only if k not in allowed]
     knobs = [("reference", "reference", {})] + sorted((k for k in KNOBS if k[1] in allowed),
                                                       key=lambda k: allowed.index(k[1]))
     out = []
@@ -356,6 +365,9 @@ def main(argv=None):
     ap.add_argument("--report", action="store_true", help="only summarise the runs already done")
     ap.add_argument("-j", "--jobs", type=int, default=1, help="runs in parallel (one core each)")
     ap.add_argument("--states", nargs="+", default=list(STATES), choices=list(STATES))
+    ap.add_argument("--settings", nargs="+", metavar="LABEL",
+                    help="only these settings (labels of KNOBS, e.g. '0.2/kappa' 'rng uniform'), with the "
+                    "references: a study in pieces (it is resumable, and --report tabulates every run so far)")
     args = ap.parse_args(argv)
     size = "tiny" if args.tiny else "full" if args.full else "reduced"
     out = args.out / "study" if args.out == C.RESULTS else args.out
@@ -363,7 +375,7 @@ def main(argv=None):
         out = C.RESULTS / f"study_{size}"
     runs = out / "runs"
     runs.mkdir(parents=True, exist_ok=True)
-    todo = specs(size, TINY_STATES if size == "tiny" else args.states)
+    todo = specs(size, TINY_STATES if size == "tiny" else args.states, args.settings)
     results = []
     if args.report:
         for p in sorted(runs.glob("*/result.json")):

@@ -66,3 +66,17 @@ def test_accuracy_study_tiny(tmp_path):
         assert float(r["cpu_s_per_sim_s"]) > 0
     assert (tmp_path / "pareto.png").stat().st_size > 1000
     assert "| stable | noise | rng uniform | 1/1 |" in (tmp_path / "README_table.md").read_text()
+
+
+def test_accuracy_study_runs_the_settings_asked_for(tmp_path):
+    """--settings: the references and the named settings only (a study in pieces); an unknown label is named."""
+    out = subprocess.run([sys.executable, str(BENCH / "accuracy_study.py"), "--tiny", "--settings", "0.2/kappa",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    rows = read_csv(tmp_path / "study.csv")
+    assert {r["setting"] for r in rows} == {"reference", "0.2/kappa"}
+    assert all(r["failed"] == "0" for r in rows)
+    bad = subprocess.run([sys.executable, str(BENCH / "accuracy_study.py"), "--tiny", "--settings", "0.3/kappa",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert bad.returncode != 0 and "--settings: '0.3/kappa' is not a setting" in bad.stderr
+    assert "Traceback" not in bad.stderr
