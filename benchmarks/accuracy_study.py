@@ -34,6 +34,7 @@ import json
 import math
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import time
@@ -189,9 +190,19 @@ def run_id(spec: dict) -> str:
     return f"{spec['state']}_{spec['label_slug']}_s{spec['seed']}_{hashlib.sha1(key.encode()).hexdigest()[:8]}"
 
 
+def _interrupted(res: dict) -> bool:
+    """A recorded run that a signal stopped (epd's RunInterrupted) or whose process died before recording."""
+    err = res.get("error") or ""
+    return err.startswith("RunInterrupted") or err == "run process failed"
+
+
 def run_in_child(spec: dict, runs: Path) -> dict:
     folder = runs / run_id(spec)
     done = folder / "result.json"
+    if done.exists() and _interrupted(json.loads(done.read_text())):
+        # stopped by a signal (the study was interrupted), not failed: run it again on restart
+        done.unlink()
+        shutil.rmtree(folder / "run", ignore_errors=True)
     if done.exists():
         res = json.loads(done.read_text())
         o = res.get("outcomes")

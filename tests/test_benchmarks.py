@@ -5,6 +5,7 @@ The benchmarks live in benchmarks/ (run them all with ``make bench``); this keep
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
@@ -80,3 +81,21 @@ def test_accuracy_study_runs_the_settings_asked_for(tmp_path):
                           "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)
     assert bad.returncode != 0 and "--settings: '0.3/kappa' is not a setting" in bad.stderr
     assert "Traceback" not in bad.stderr
+
+
+def test_accuracy_study_reruns_an_interrupted_run_on_restart(tmp_path):
+    """A run stopped by a signal (recorded as RunInterrupted) is run again when the study restarts; a finished
+    one is reused."""
+    cmd = [sys.executable, str(BENCH / "accuracy_study.py"), "--tiny", "--out", str(tmp_path)]
+    assert subprocess.run(cmd, capture_output=True, text=True, timeout=600).returncode == 0
+    results = sorted((tmp_path / "runs").glob("*/result.json"))
+    assert len(results) == 2
+    stopped, kept = results
+    rec = json.loads(stopped.read_text())
+    stopped.write_text(json.dumps({"spec": rec["spec"], "error": "RunInterrupted: interrupted by SIGTERM at step 9"}))
+    kept_before = kept.read_text()
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert json.loads(stopped.read_text())["error"] is None and "outcomes" in json.loads(stopped.read_text())
+    assert kept.read_text() == kept_before
+    assert all(r["failed"] == "0" for r in read_csv(tmp_path / "study.csv"))
