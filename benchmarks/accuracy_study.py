@@ -33,7 +33,6 @@ import hashlib
 import json
 import math
 import os
-import resource
 import shutil
 import subprocess
 import sys
@@ -212,14 +211,17 @@ def run_in_child(spec: dict, runs: Path) -> dict:
             done.write_text(json.dumps(res))
         return res
     folder.mkdir(parents=True, exist_ok=True)
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run([sys.executable, __file__, "--one", json.dumps(spec), str(folder)], check=False,
-                   capture_output=True, text=True)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    with open(folder / "child.log", "w") as log:
+        proc = subprocess.Popen([sys.executable, __file__, "--one", json.dumps(spec), str(folder)],
+                                stdout=log, stderr=subprocess.STDOUT)
+        # this child's own rusage (and its waited-for children's: the analysis): with -j > 1 the difference of
+        # RUSAGE_CHILDREN before and after would also count the other runs that ended meanwhile
+        _, status, usage = os.wait4(proc.pid, 0)
+        proc.returncode = os.waitstatus_to_exitcode(status)
     if not done.exists():  # the child died: record it
         done.write_text(json.dumps({"spec": spec, "error": "run process failed"}))
     res = json.loads(done.read_text())
-    res["child_cpu_s"] = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    res["child_cpu_s"] = usage.ru_utime + usage.ru_stime
     done.write_text(json.dumps(res))
     for f in ("run/dump.lammpstrj",):  # keep the folder small; the outcomes are in result.json
         p = folder / f
