@@ -72,7 +72,7 @@ def _time_step(model: Model) -> None:
     num = d["numerics"]
     T = d["suspension"]["temperature_K"]
     gmin = min(c.gamma for c in model.classes)
-    small = min(model.classes, key=lambda c: c.mass)  # the largest K/m and gamma/m: the strictest inertial limit
+    small = model.lightest_class
     limits: dict[str, float] = {}
     model.dt_notes = notes = []
     push = float(sum(e.max_load_N(model) for e in model.effects))

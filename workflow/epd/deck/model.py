@@ -107,6 +107,11 @@ class Model:
     def has_tables(self) -> bool:
         return bool(self.pair_effects)
 
+    @property
+    def lightest_class(self):
+        """The size class of smallest mass: the largest K/m and gamma/m, so the strictest inertial step limit."""
+        return min(self.classes, key=lambda c: c.mass)
+
     def particle_state(self, t: int) -> ParticleState:
         """State (radius, zeta, kappa) of atom type t."""
         b, c = divmod(t - 1, len(self.classes))

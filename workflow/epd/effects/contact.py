@@ -133,7 +133,7 @@ class Contact(Effect):
             # velocity Verlet with the drag in post_force: half its stability edge for the stiffest mode, the
             # close-packed cluster's where contacts are bonded (a bonded pair at 1.1x its edge rattles out of
             # contact, at 0.8x stays: tests/test_inertial_stability.py)
-            small = min(model.classes, key=lambda c: c.mass)
+            small = model.lightest_class
             lam = contact.LATTICE_STIFFNESS_EIGENVALUE[d["domain"]["dimension"]] if bonded else 2.0
             name = f"inertial contact {'cluster' if bonded else 'pair'} mode {lam:g} k_Hertz, with drag"
             lim = float(contact.inertial_dt_limit(small.mass, k_c, small.gamma, lam))
