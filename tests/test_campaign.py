@@ -238,3 +238,48 @@ def test_a_point_may_run_fewer_replicas_than_its_campaign(tmp_path):
     spec["points"][1]["seeds"] = [4]
     with pytest.raises(InputError, match=r"points\[1\]\.seeds"):
         load_campaign("c", spec, tmp_path)
+
+
+def test_a_run_made_under_other_preset_values_is_refused_by_the_table(tmp_path):
+    """A point id hashes its preset's name, not its values: if a preset (or a default) changes, the old
+    run must not stand for the new setting. The table compares the scene each run resolved (run.json)
+    with what its point scene resolves to now, and names the key, both values and the fix."""
+    from epd.campaign.table import rows
+    from epd.errors import UserError
+    from epd.presets import PRESETS
+
+    c = load_campaign("tiny", tiny_spec(preset="fast"))
+    man = c.manifest()
+    for run in c.runs:
+        scene = write_point_scene(run.point.run_scene(run.seed),
+                                  tmp_path / "results/campaigns/tiny/scenes" / run.point.id / f"seed{run.seed}.yaml",
+                                  c.base_path.parent)
+        folder = tmp_path / "results/campaigns/tiny/runs" / run.point.id / run.key
+        folder.mkdir(parents=True)
+        resolved = scene_mod.load_scene(scene).to_dict()
+        (folder / "run.json").write_text(json.dumps({"status": "completed", "scene": resolved, "mpi_ranks": 1}))
+        ana = tmp_path / "results/campaigns/tiny/analysis" / run.point.id / run.key / "analysis.json"
+        ana.parent.mkdir(parents=True)
+        ana.write_text(json.dumps({"final": {"state": "stable"}, "t_c_s": None}))
+    assert len(rows(man, tmp_path)) == len(c.runs)  # current runs pass
+    # one run made when fast meant another dt_safety
+    stale = tmp_path / "results/campaigns/tiny/runs" / c.runs[2].point.id / c.runs[2].key / "run.json"
+    rec = json.loads(stale.read_text())
+    rec["scene"]["numerics"]["dt_safety"] = 1.2
+    stale.write_text(json.dumps(rec))
+    with pytest.raises(UserError) as err:
+        rows(man, tmp_path)
+    msg = str(err.value)
+    assert f"{stale.parent} was made with numerics.dt_safety = 1.2" in msg
+    assert f"now resolves it to {PRESETS['fast']['dt_safety']}" in msg and "preset fast changed" in msg
+    assert "rerun it" in msg and "\n" not in msg
+    # a key the recorded scene lacks (added by a later epd, whose default keeps old runs valid) is no difference
+    rec["scene"]["numerics"]["dt_safety"] = PRESETS["fast"]["dt_safety"]
+    del rec["scene"]["numerics"]["well_resolution_debye"]
+    stale.write_text(json.dumps(rec))
+    assert len(rows(man, tmp_path)) == len(c.runs)
+    # a changed model value is named too (not only preset keys)
+    rec["scene"]["particles"]["hamaker_J"] = 1e-20
+    stale.write_text(json.dumps(rec))
+    with pytest.raises(UserError, match=r"particles.hamaker_J = 1e-20, .* \(a default changed since the run\)"):
+        rows(man, tmp_path)

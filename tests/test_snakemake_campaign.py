@@ -151,6 +151,30 @@ def test_figure_is_drawn_from_the_table_and_in_the_report(done):
     assert any(n.endswith("phase_diagram.png") for n in names) and any(n.endswith("table.csv") for n in names)
 
 
+def test_a_run_whose_recorded_scene_is_not_current_stops_the_table(done):
+    """A run made under other values than its point scene resolves to now (a preset or a default changed;
+    its point id did not) is refused by the table with one line, and nothing is rerun or deleted."""
+    rows = read_table(done / "results/campaigns/tiny/table.csv")
+    run_json = done / rows[0]["run"] / "run.json"
+    text = run_json.read_text()
+    rec = json.loads(text)
+    now = rec["scene"]["numerics"]["state_merge_tolerance_kT"]
+    rec["scene"]["numerics"]["state_merge_tolerance_kT"] = now * 2
+    try:
+        run_json.write_text(json.dumps(rec))
+        rc, out = snakemake(done, "--forcerun", "campaign_table", check=False)
+        assert rc != 0
+        assert "campaign_run" not in job_counts(out)
+        log = (done / "logs/campaigns/tiny/table.log").read_text()
+        assert (f"run {rows[0]['run']} was made with numerics.state_merge_tolerance_kT = {now * 2}, "
+                f"but its scene") in log and f"now resolves it to {now}" in log and len(log.splitlines()) == 1
+        assert run_json.exists()
+    finally:
+        run_json.write_text(text)
+    snakemake(done, "--forcerun", "campaign_table")
+    assert len(read_table(done / "results/campaigns/tiny/table.csv")) == 8
+
+
 def test_editing_the_base_scene_reruns_every_point(done):
     base = done / "config/scenes/tiny.yaml"
     text = base.read_text()

@@ -14,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, UserError
 from .table import finish_run, read_table, rows, write_table
 
 
@@ -57,7 +57,7 @@ def main(argv=None) -> int:
                                      title=fig.get("title", f"campaign {man['campaign']}"),
                                      xlog=False if labelled else fig.get("xlog"), ylog=fig.get("ylog"))
             print(f"epd.campaign: {args.output}: {len(pts)} points")
-    except (InputError, OSError, KeyError, ValueError) as exc:
+    except (InputError, UserError, OSError, KeyError, ValueError) as exc:
         print(f"epd.campaign {args.cmd}: error: {exc}", file=sys.stderr)
         return 1
     return 0

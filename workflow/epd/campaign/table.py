@@ -20,7 +20,7 @@ from collections import Counter
 from pathlib import Path
 
 from ..contract import RUN_JSON
-from ..errors import InputError
+from ..errors import InputError, UserError, short
 from ..provenance import git_state
 
 STATES = ("stable", "flocculated", "coagulated")
@@ -75,6 +75,58 @@ def _write_provenance(folder: Path) -> None:
     (folder / PROVENANCE_JSON).write_text(json.dumps(data, indent=2) + "\n")
 
 
+def scene_file(root: Path, campaign: str, pid: str, seed: int) -> Path:
+    """The point scene a run was made from: ``<root>/results/campaigns/<c>/scenes/<point>/seed<s>.yaml``."""
+    return root / "results" / "campaigns" / campaign / "scenes" / pid / f"seed{seed}.yaml"
+
+
+def scene_differences(recorded, now, prefix: str = "") -> list[tuple[str, object, object]]:
+    """``(key, recorded value, value now)`` for every leaf where two resolved scenes differ.
+
+    Only keys present in both are compared: a key that a later epd added (whose default reproduces
+    what runs did before it existed) is not a difference.
+    """
+    if isinstance(recorded, dict) and isinstance(now, dict):
+        out = []
+        for k in recorded:
+            if k in now:
+                out += scene_differences(recorded[k], now[k], f"{prefix}.{k}" if prefix else k)
+        return out
+    if isinstance(recorded, list) and isinstance(now, list) and len(recorded) == len(now):
+        out = []
+        for i, (a, b) in enumerate(zip(recorded, now, strict=True)):
+            out += scene_differences(a, b, f"{prefix}[{i}]")
+        return out
+    return [] if recorded == now else [(prefix, recorded, now)]
+
+
+def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
+    """Refuse (UserError) a run whose physics is not what its point scene asks for now.
+
+    A point's id hashes its scene as written, and a preset is written by name; so when a preset's
+    values (or a schema default) change, the point keeps its id and its old run would silently stand
+    for the new setting. The scene the run resolved (``run.json`` ``scene``) is compared with what the
+    installed epd resolves the point scene to now; the message names the first differing key.
+    """
+    import yaml
+
+    from ..scene import scene_from_dict
+
+    recorded = run.get("scene")
+    if recorded is None or not scene_path.is_file():
+        return  # nothing to compare against (a run folder made outside a campaign)
+    now = scene_from_dict(yaml.safe_load(scene_path.read_text()), base_dir=scene_path.parent).to_dict()
+    diff = scene_differences(recorded, now)
+    if diff:
+        key, old, new = diff[0]
+        more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
+        preset = (recorded.get("numerics") or {}).get("preset")
+        why = f"preset {preset} changed" if preset and key.startswith("numerics.") else "a default changed"
+        raise UserError(f"run {folder} was made with {key} = {short(old)}, but its scene {scene_path} now resolves "
+                        f"it to {short(new)}{more} ({why} since the run); its outcomes belong to the old value: "
+                        f"rerun it (delete the run folder, or snakemake --forcerun campaign_scene)")
+
+
 def tc_class(t_c_s) -> str:
     """The Fig. 4 fill class of a coagulation time (s), or :data:`TC_NOT_REACHED` for None."""
     if t_c_s is None:
@@ -98,6 +150,7 @@ def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
             key = f"seed{seed}_np{p['tasks']}"
             folder = run_folder(root, manifest["campaign"], p["id"], key)
             run = json.loads((folder / RUN_JSON).read_text())
+            check_run_is_current(folder, run, scene_file(root, manifest["campaign"], p["id"], seed))
             ana = json.loads(analysis_file(root, manifest["campaign"], p["id"], key).read_text())
             final = ana.get("final") or {}
             label = {"label": p["label"]} if "label" in p else {}
