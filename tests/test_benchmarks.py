@@ -30,6 +30,7 @@ CASES = {
     "run": ("run", ["atom_steps_per_s"]),
     "cutoff": ("cutoff", ["cutoff_h_nm", "atom_steps_per_s", "ratio_to_before"]),
     "deck_build": ("deck_build", ["build_deck_s", "lammps_read_s", "table_MB"]),
+    "contact": ("contact", ["cpu_ns_per_atom_step", "step_ratio", "pair_wall_ns", "pair_ratio"]),
 }
 
 

@@ -30,7 +30,7 @@ def styles(text):
         if t[0] == "if" and "then" in t:  # a guarded command (the callback fix): its then-branch
             t = [w.strip('"') for w in t[t.index("then") + 1:]]
         if t[0] == "pair_style":
-            pair |= {w for w in t[1:] if w in ("table", "granular", "zero", "lj/cut")}
+            pair |= {w for w in t[1:] if w in ("table", "granular", "gran/hertz/history", "zero", "lj/cut")}
         if t[0] == "fix":
             fixes.add(t[3])
     return pair, fixes
@@ -43,18 +43,19 @@ def base_fixes(integrator, extra=()):
 CASES = [
     (["van_der_waals"], "brownian", {"table"}, set()),
     (["double_layer"], "brownian", {"table"}, set()),
-    (["contact"], "brownian", {"granular"}, set()),
+    (["contact"], "brownian", {"gran/hertz/history"}, set()),
+    (["contact"], "dem", {"granular"}, set()),
     (["drag"], "brownian", set(), set()),
     (["drag", "brownian"], "brownian", set(), set()),
     (["drag", "drift"], "brownian", set(), {"efield"}),
     (["double_layer", "electrolysis"], "brownian", {"table"}, {"property/atom", "external"}),
     (["gravity"], "brownian", set(), {"addforce"}),
     (["electrode"], "brownian", set(), set()),
-    (["contact", "electrode"], "brownian", {"granular"}, {"wall/gran"}),
+    (["contact", "electrode"], "brownian", {"gran/hertz/history"}, {"wall/gran"}),
     (["drag"], "dem", set(), {"viscous"}),
     (["drag", "brownian"], "dem", set(), {"langevin"}),
     (["van_der_waals", "double_layer", "contact", "drag", "brownian", "drift", "electrolysis", "gravity",
-      "electrode"], "brownian", {"table", "granular"},
+      "electrode"], "brownian", {"table", "gran/hertz/history"},
      {"efield", "property/atom", "external", "addforce", "wall/gran"}),
 ]
 

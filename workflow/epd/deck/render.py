@@ -62,7 +62,7 @@ class DeckContext:
     @property
     def pair_hybrid(self) -> bool:
         """The tables share pair_style hybrid/overlay (with other pair styles, or near and far tables)."""
-        other = any(e.pair_styles for e in self.model.effects)
+        other = any(e.pair_styles(self) for e in self.model.effects)
         return bool(self.model.tables) and (other or bool(self.model.table_report.get("split")))
 
     def var(self, name: str, value, comment: str = "") -> str:
@@ -163,7 +163,7 @@ def _pair_style(ctx) -> list[str]:
                    f"table linear {ctx.var('table_n_far', n[1], 'points of the far tables')}"] if len(n) == 2 else \
             [f"table linear {ctx.var('table_n', n[0], 'points per table')}"]
     for e in m.effects:
-        styles += list(e.pair_styles)
+        styles += e.pair_styles(ctx)
     if not styles:
         return ["# no pair interaction in this scene"]
     if len(styles) == 1:

@@ -88,9 +88,12 @@ class Effect:
         """The effect's deck section. Default: its formula only (an effect with pair terms is in the tables)."""
         return self.section("pair terms (summed into the pair tables)", [])
 
+    def pair_styles(self, ctx) -> list[str]:
+        """Pair styles besides the tables, with their pair_style arguments (pair_style hybrid/overlay sums
+        them), e.g. ``["granular"]``. Default: none."""
+        return []
+
     # --- what an effect tells the deck (every hook optional; the deck sums or collects them) ---------------
-    #: pair styles besides the tables (pair_style hybrid/overlay sums them), e.g. ("granular",)
-    pair_styles: ClassVar[tuple[str, ...]] = ()
     #: the effect's pair style needs ghost velocities (comm_modify vel yes)
     needs_ghost_velocities: ClassVar[bool] = False
     #: thermal noise in the integrator (fix brownian rng gaussian)

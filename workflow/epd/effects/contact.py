@@ -1,4 +1,5 @@
-"""Hertz contact with friction, particle-particle and particle-cathode (pair_style granular, fix wall/gran)."""
+"""Hertz contact with friction, particle-particle and particle-cathode (pair_style gran/hertz/history or granular,
+fix wall/gran)."""
 
 from __future__ import annotations
 
@@ -30,14 +31,19 @@ class Contact(Effect):
 
     F_n = (4/3) E* sqrt(R*) delta^{3/2} (N), delta = a_i + a_j - r the overlap (m), R* = a_i a_j/(a_i + a_j)
     (a for the wall), E* = 1/((1-nu^2)/E + (1-nu^2)/E) with E = young_GPa x numerics.contact_softening
-    (the softening is reported in the deck header). LAMMPS: ``granular hertz/material E damping nu
-    tangential mindlin NULL x_gamma_t mu``; the cathode (y = 0, with effect electrode) is a
-    ``fix wall/gran`` of the same material. Damping: none under the overdamped integrator (the solvent
-    damps); ``damping tsuji`` with the restitution coefficient under dem.
+    (the softening is reported in the deck header); tangential Mindlin 8 G* a s up to mu F_n (a = sqrt(R* delta)
+    the contact radius, s the tangential displacement, G* from E and nu).
+
+    LAMMPS, under the overdamped integrator (no damping: the solvent damps): ``pair_style gran/hertz/history
+    kn kt 0 0 mu 0`` with kn = (4/3) E* and kt = 8 G*, the same forces as ``granular hertz/material E 0 nu
+    tangential mindlin NULL 0 mu`` (both tested against the formulas, tests/effects/test_effect_contact.py)
+    at 1.5x less pair time in a coagulated deposit, where contacts take most of a step (measured with perf on
+    the Fig. 3 coagulated deposit: GranularModel 39 % of the loop). Under dem: ``granular hertz/material E e nu
+    tangential mindlin NULL 1.0 mu damping tsuji`` (the restitution coefficient e). The cathode (y = 0, with
+    effect electrode) is a ``fix wall/gran granular`` of the same material.
     """
 
     name = "contact"
-    pair_styles = ("granular",)
     needs_ghost_velocities = True  # granular contact needs ghost velocities
     order = 30
     parameters = {
@@ -57,11 +63,29 @@ class Contact(Effect):
         zero = v("contact_damping", 0.0, "no normal/tangential damping: overdamped dynamics")
         return f"hertz/material {E} {zero} {nu} tangential mindlin NULL {zero} {mu}"
 
+    def pair_styles(self, ctx) -> list[str]:
+        if not ctx.model.overdamped:
+            return ["granular"]
+        m = ctx.model
+        E, nu = m.young_used_Pa, m.data["particles"]["poisson"]
+        kn = ctx.var("contact_kn", ctx.lmp.pressure_to_lammps(4.0 / 3.0 * float(contact.effective_modulus(E, nu))),
+                     "Hertz kn = (4/3) E* (1e3 Pa)")
+        kt = ctx.var("contact_kt", ctx.lmp.pressure_to_lammps(8.0 * float(contact.effective_shear_modulus(E, nu))),
+                     "Mindlin kt = 8 G* (1e3 Pa)")
+        mu = ctx.var("contact_mu", self.params["friction"], "friction coefficient")
+        return [f"gran/hertz/history {kn} {kt} 0 0 {mu} 0"]
+
     def to_lammps(self, ctx) -> str:
         args = self.model_args(ctx)
-        sub = "granular " if ctx.pair_hybrid else ""
-        lines = ["# pair_coeff * * [granular] hertz/material E damping nu tangential mindlin k_t x_gamma_t mu",
-                 f"pair_coeff * * {sub}{args}"]
+        if ctx.model.overdamped:
+            style = "gran/hertz/history"
+            lines = ["# pair_style gran/hertz/history kn kt gamma_n gamma_t mu dampflag: F_n = kn sqrt(R*) delta^1.5, "
+                     "F_t = kt a s <= mu F_n (a = sqrt(R* delta)); no damping",
+                     f"pair_coeff * * {style + ' ' if ctx.pair_hybrid else ''}".rstrip()]
+        else:
+            sub = "granular " if ctx.pair_hybrid else ""
+            lines = ["# pair_coeff * * [granular] hertz/material E damping nu tangential mindlin k_t x_gamma_t mu",
+                     f"pair_coeff * * {sub}{args}"]
         if _has_cathode(ctx.model):
             lines += ["# the cathode plane y = 0: same contact model (wall of the particle material)",
                       f"fix cathode_contact all wall/gran granular {args} yplane 0.0 NULL"]

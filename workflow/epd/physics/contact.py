@@ -24,6 +24,16 @@ def effective_modulus(young1_Pa, poisson1, young2_Pa=None, poisson2=None):
     return 1.0 / inv
 
 
+def effective_shear_modulus(young_Pa, poisson):
+    """Mindlin effective shear modulus G* = 1 / (2 (2-nu)(1+nu)/E x 2) of two bodies of one material, in Pa.
+
+    G* = 1/((2-nu1)/G1 + (2-nu2)/G2) with G = E/(2 (1+nu)); the tangential contact stiffness is 8 G* a,
+    a = sqrt(R* delta) the contact radius (LAMMPS ``tangential mindlin NULL``).
+    """
+    nu = np.asarray(poisson, dtype=float)
+    return np.asarray(young_Pa, dtype=float) / (4.0 * (2.0 - nu) * (1.0 + nu))
+
+
 def effective_radius(a1, a2=np.inf):
     """Hertz effective radius R* = a1 a2/(a1 + a2) in m; a2 = inf for a flat wall gives a1."""
     a1 = np.asarray(a1, dtype=float)
