@@ -5,7 +5,7 @@
 # numbers are {paper:KEY} (config/report_paper.yaml, with their line in paper.txt); measured ones come from
 # the runs. This file lists exactly the runs the committed report was built from on the development
 # machine (2 cores): three replicas of each Fig. 3 state, two of every other point. A campaign's preset replaces its base
-# scene's values of the preset's keys (dt_safety, tables, state bins, callback interval). Add seeds or axis
+# scene's values of the preset's keys (dt_safety, well resolution, tables, state bins, callback interval). Add seeds or axis
 # values to extend it: only the new runs run.
 scenes: []
 campaigns:

@@ -4,27 +4,25 @@ A preset is a set of defaults for numerics keys: a key the scene sets explicitly
 it leaves out takes the preset's value instead of the schema default. Without ``numerics.preset``
 nothing changes (the scene, its hash and its deck are exactly as before presets existed).
 
-Presets set only resolution knobs (time-step safety, table tolerance, state bins, callback
-interval), never the model approximations a scene states itself (``h_min_nm``,
-``contact_softening``, cutoffs), whose effect on the outcomes the accuracy study reports separately.
+Presets set only resolution knobs (time-step safety, DLVO well resolution, table tolerance, state bins,
+callback interval), never the model approximations a scene states itself (``h_min_nm``, ``contact_softening``,
+cutoffs), whose effect on the outcomes the accuracy study reports separately.
 
-The time step (``dt_safety``, a multiple of the smallest limit; ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8):
-the limits are accuracy limits (gamma/k is where overdamped explicit Euler stops being oscillation-free; it is
-linearly stable to 2 gamma/k). The reduced study (benchmarks/accuracy_study.py --reduced, 2 seeds; README
-"Accuracy and cost") kept the state and every outcome of the three paper scenes within the spread of the other
-knobs at 2x the limit, and lost paper_stable at 4x ("Pair distance < table inner cutoff"). So fast takes 1.8
-(10 % under 2, a contact deviation still decays by 0.8 per step), balanced 1.4 (between the two settings the
-study kept, 1x and 2x; a deviation decays by 0.4 per step), accurate 0.5 (the study's reference). A dt above
-the limit is announced in the deck header and run.json (``Deck.warnings``), and a run that blows up says dt,
-its limit and the preset in its error. Hard limits are not scaled above 1x: the contact where the primary
-minimum is reachable, and gamma/(3 k_Hertz) where the bulk coagulates in it (effects/contact.py), so
-paper_coagulated runs at 3.8e-8 s under every preset but accurate.
+The values rest on the full accuracy study (``benchmarks/accuracy_study.py --full``: 300 particles, 0.5 s at 10x
+the paper's current, 4 seeds, each setting paired with the reference of the same seed; README "Accuracy and
+cost", "Presets"), so far for the stable and flocculated states:
 
-PROVISIONAL: the other values are the study's reference (accurate), the settings of the shipped paper scenes
-(balanced), and for fast the coarser table tolerance and state bins that the reduced study found closest to
-free. Two seeds cannot resolve errors below roughly the seed-to-seed spread, so the values will be revised
-when the full study (``accuracy_study.py --full``, 4 seeds, 300 particles) has run; the README gives each
-preset's measured error and cost.
+- ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
+  cost the flocculated deposit at most 1.6 seed spreads, but 2x lost one stable run of four ("Pair distance <
+  table inner cutoff"). So fast takes 1.8, balanced 1.4, accurate 0.5 (the study's reference). Hard limits
+  (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x.
+- ``well_resolution_debye`` 0.2 (fast): 1.9x cheaper on the flocculated scene, packing lower by 0.031 (2.0
+  spreads) in every seed; free on the stable one.
+- ``table_tolerance`` stays 1e-3 in every preset: 1e-2 lowered the flocculated packing by 0.065 (4.2 spreads) in
+  every seed at 0.97x the CPU.
+- ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
+
+PROVISIONAL: the coagulated state has not been run at full size (the reduced study's 2 seeds only).
 """
 
 from __future__ import annotations
@@ -38,8 +36,10 @@ PRESETS: dict[str, dict[str, object]] = {
                  "callback_interval": 10},
     # the shipped paper scenes' tables, bins and callback interval; dt 1.4x the limit
     "balanced": {"dt_safety": 1.4, "table_tolerance": 1e-3, "state_bins": 8, "callback_interval": 100},
-    # coarser tables and fewer state bins (cheaper set-up), dt 1.8x the limit
-    "fast": {"dt_safety": 1.8, "table_tolerance": 1e-2, "state_bins": 4, "callback_interval": 100},
+    # dt 1.8x the limit, the DLVO well resolved at 0.2/kappa (4x its dt limit), fewer state bins; the tables stay at
+    # 1e-3 (1e-2 cost 0.065 of flocculated packing in every seed of the full study and saved no run time)
+    "fast": {"dt_safety": 1.8, "table_tolerance": 1e-3, "state_bins": 4, "callback_interval": 100,
+             "well_resolution_debye": 0.2},
 }
 
 NAMES = tuple(PRESETS)
