@@ -74,6 +74,9 @@ KNOBS = [
     ("callback_interval", "1000", {"numerics": {"callback_interval": 1000}}),
     ("noise", "rng uniform", {"rng": "uniform"}),
     ("well_resolution", "0.2/kappa", {"numerics": {"well_resolution_debye": 0.2}}),
+    # the coarser well lets the contact limit bind: how far may dt_safety scale it there
+    ("well_resolution", "0.2/kappa, dt_safety 1.4", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.4}}),
+    ("well_resolution", "0.2/kappa, dt_safety 1.8", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.8}}),
     ("h_min", "4 nm", {"numerics": {"h_min_nm": 4.0}}),
     ("h_min", "1 nm", {"numerics": {"h_min_nm": 1.0}}),
     ("cutoff", "edl_cutoff_debye 5", {"numerics": {"edl_cutoff_debye": 5.0}}),

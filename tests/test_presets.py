@@ -149,19 +149,3 @@ def test_the_failure_message_names_dt_and_its_origin():
     assert msg.startswith("time step too large for the stiffest interaction: limit 5.46e-07 s, dt = 9.8e-07 s "
                           "(numerics.dt_safety 1.8 (preset fast)) = 1.8 x the limit; try 2.73e-07 s")
 
-
-def test_fast_preset_resolves_the_dlvo_well_coarser():
-    """paper_flocculated (a 177 kT barrier): the well resolution sqrt(2 D dt) <= f/kappa binds; fast takes f = 0.2,
-    whose limit is 4x that of the default 0.1 (the limit grows as f^2; same state bins), named with its factor."""
-    from epd.deck import build_deck
-
-    d = load_scene("paper_flocculated").to_dict()
-    d["numerics"] = {k: v for k, v in d["numerics"].items() if k not in PRESETS["fast"]}
-    limits = {}
-    for label, extra in (("fast", {}), ("fast at 0.1", {"well_resolution_debye": 0.1})):  # explicit keys win
-        deck = build_deck(scene_from_dict({**d, "numerics": {**d["numerics"], "preset": "fast", **extra}}))
-        limits[label] = {k: v for k, v in deck.dt_limits.items() if k.startswith("DLVO well resolution")}
-    (fine_name, fine), = limits["fast at 0.1"].items()
-    (fast_name, fast), = limits["fast"].items()
-    assert "<= 0.1/kappa" in fine_name and "<= 0.2/kappa" in fast_name
-    assert fast == pytest.approx(4 * fine, rel=1e-9)

@@ -9,17 +9,21 @@ callback interval), never the model approximations a scene states itself (``h_mi
 cutoffs), whose effect on the outcomes the accuracy study reports separately.
 
 The values rest on the full accuracy study (``benchmarks/accuracy_study.py --full``: 300 particles, 0.5 s at 10x
-the paper's current, 4 seeds, each setting paired with the reference of the same seed; README "Accuracy and
-cost", "Presets"), so far for the stable and flocculated states:
+the paper's current, 4 seeds, each setting paired with the reference of the same seed; README "Presets"), so far
+for the stable and flocculated states. Each preset as a whole kept the state in 8/8 runs; its packing and psi6
+moved by at most 1.5 (balanced) and 1.8 (fast) seed spreads, except balanced's flocculated psi6 (-0.20, 2.2
+spreads), at 0.31 and 0.22 of the reference's CPU. Single knobs:
 
 - ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
-  cost the flocculated deposit at most 1.6 seed spreads, but 2x lost one stable run of four ("Pair distance <
-  table inner cutoff"). So fast takes 1.8, balanced 1.4, accurate 0.5 (the study's reference). Hard limits
-  (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x.
-- ``well_resolution_debye`` 0.2 (fast): 1.9x cheaper on the flocculated scene, packing lower by 0.031 (2.0
-  spreads) in every seed; free on the stable one.
-- ``table_tolerance`` stays 1e-3 in every preset: 1e-2 lowered the flocculated packing by 0.065 (4.2 spreads) in
-  every seed at 0.97x the CPU.
+  the well-resolution limit cost the flocculated deposit at most 1.6 spreads; 2x the contact limit lost one
+  stable run of four ("Pair distance < table inner cutoff"), 1.8x none. Hard limits (contacts that carry the
+  DLVO attraction in the primary minimum) are never scaled above 1x.
+- ``well_resolution_debye`` 0.2 is not in any preset. Alone it is 1.9x cheaper on the flocculated scene with
+  packing lower by 0.031 (2.0 spreads) in every seed; with fast's other values the contact limit binds instead,
+  and 1.8x of it blew up all four flocculated runs.
+- ``table_tolerance`` 1e-2 (fast) alone lowered the flocculated packing by 0.065 (4.2 spreads) in every seed at
+  0.97x the CPU; fast as a whole did not show it (-0.022). Kept, with its error stated, until the presets
+  change together with a rerun of the report's fast campaigns.
 - ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
 
 PROVISIONAL: the coagulated state has not been run at full size (the reduced study's 2 seeds only).
@@ -36,10 +40,8 @@ PRESETS: dict[str, dict[str, object]] = {
                  "callback_interval": 10},
     # the shipped paper scenes' tables, bins and callback interval; dt 1.4x the limit
     "balanced": {"dt_safety": 1.4, "table_tolerance": 1e-3, "state_bins": 8, "callback_interval": 100},
-    # dt 1.8x the limit, the DLVO well resolved at 0.2/kappa (4x its dt limit), fewer state bins; the tables stay at
-    # 1e-3 (1e-2 cost 0.065 of flocculated packing in every seed of the full study and saved no run time)
-    "fast": {"dt_safety": 1.8, "table_tolerance": 1e-3, "state_bins": 4, "callback_interval": 100,
-             "well_resolution_debye": 0.2},
+    # coarser tables and fewer state bins (cheaper set-up), dt 1.8x the limit
+    "fast": {"dt_safety": 1.8, "table_tolerance": 1e-2, "state_bins": 4, "callback_interval": 100},
 }
 
 NAMES = tuple(PRESETS)
