@@ -285,7 +285,9 @@ def summarise(results: list[dict]) -> list[dict]:
             row["note"] = (rr[0].get("error") or "")[:160]
         sim = sum(r.get("simulated_s", 0) for r in ok)
         if sim:
-            row["cpu_s_per_sim_s"] = sum(r.get("child_cpu_s", r.get("cpu_s", 0)) for r in ok) / sim
+            # the run's own CPU (deck build + LAMMPS, measured inside the child): child_cpu_s (the whole child, its
+            # analysis included) of runs made with -j > 1 before 8d82c34 also counted other runs
+            row["cpu_s_per_sim_s"] = sum(r.get("cpu_s", 0) for r in ok) / sim
             row["loop_wall_s_per_sim_s"] = sum(r.get("loop_wall_s", 0) for r in ok) / sim
         agree = [r["outcomes"]["state"] == ref_by_seed[r["spec"]["seed"]]["outcomes"]["state"] for r in ok
                  if r["spec"]["seed"] in ref_by_seed and ref_by_seed[r["spec"]["seed"]].get("outcomes")]
@@ -406,7 +408,7 @@ def main(argv=None):
             s = r["spec"]
             o = r.get("outcomes") or {}
             print(f"[{i}/{len(todo)} {time.perf_counter() - t0:6.0f} s] {s['state']:11s} {s['knob']:17s} "
-                  f"{s['label']:28s} seed {s['seed']}: {o.get('state', '-')}, cpu {r.get('child_cpu_s', 0):.0f} s"
+                  f"{s['label']:28s} seed {s['seed']}: {o.get('state', '-')}, cpu {r.get('cpu_s', 0):.0f} s"
                   f"{'  ERROR ' + r['error'][:100] if r.get('error') else ''}", flush=True)
             if i % 6 == 0:
                 report(out, results)
