@@ -80,20 +80,43 @@ def test_dt_safety_is_bounded_below_explicit_eulers_stability_limit():
 
 
 def test_fast_preset_goes_beyond_the_accuracy_limit_and_says_so():
-    """paper_stable (primary minimum behind a 324 kT barrier): the contact limit binds and is soft, so fast takes
-    1.8x it and balanced 1.4x; the header and Deck.warnings (run.json) say so, naming the preset."""
+    """paper_stable (primary minimum behind a 324 kT barrier): the unbonded contact limit gamma/k binds and is soft
+    but capped at 1.4x (SOFT_CONTACT_SAFETY_MAX: 1.8x of it blew up deposits in the full study), so fast and
+    balanced both take 1.4x it; the header and Deck.warnings (run.json) say so, naming the preset and the cap."""
     from epd.deck import build_deck
+    from epd.effects.contact import SOFT_CONTACT_SAFETY_MAX
 
     acc = build_deck(scene_from_dict(_raw(preset="accurate")))
     limit = acc.dt_limit_s
-    for name, factor in (("fast", 1.8), ("balanced", 1.4)):
+    assert SOFT_CONTACT_SAFETY_MAX == 1.4 and "overdamped contact gamma/k_Hertz" in acc.dt_limits
+    for name, dt_safety in (("fast", 1.8), ("balanced", 1.4)):
         deck = build_deck(scene_from_dict(_raw(preset=name)))
         assert deck.dt_limit_s == pytest.approx(limit, rel=1e-3)
-        assert limit < deck.dt_s <= factor * limit and deck.dt_s >= 0.97 * factor * limit
+        assert limit < deck.dt_s <= 1.4 * limit and deck.dt_s >= 0.97 * 1.4 * limit
         w = [w for w in deck.warnings if w.startswith("TIME STEP BEYOND THE ACCURACY LIMIT")]
-        assert len(w) == 1 and f"numerics.dt_safety {factor:g} (preset {name})" in w[0]
+        assert len(w) == 1 and f"numerics.dt_safety {dt_safety:g} (preset {name})" in w[0]
         assert "# WARNING: TIME STEP BEYOND THE ACCURACY LIMIT" in deck.text()
+        capped = "numerics.dt_safety 1.8 capped at 1.4 x the overdamped contact gamma/k_Hertz limit"
+        assert (capped in deck.text()) == (name == "fast")
     assert acc.dt_s <= 0.5 * limit and not acc.warnings
+
+
+def test_the_contact_cap_leaves_the_other_limits_at_dt_safety():
+    """paper_flocculated at fast: dt = min(1.8 x the DLVO well resolution, 1.4 x the contact limit). As shipped the
+    capped contact binds (and the header says so); with a contact half as stiff the well binds and takes the
+    full 1.8x."""
+    from epd.deck import build_deck
+
+    d = load_scene("paper_flocculated").to_dict()
+    d["numerics"] = {k: v for k, v in d["numerics"].items() if k not in PRESETS["fast"]} | {"preset": "fast"}
+    for softening, binds in ((d["numerics"]["contact_softening"], "contact"), (d["numerics"]["contact_softening"] / 2, "well")):
+        deck = build_deck(scene_from_dict({**d, "numerics": {**d["numerics"], "contact_softening": softening}}))
+        well = min(v for k, v in deck.dt_limits.items() if k.startswith("DLVO well resolution"))
+        contact_limit = deck.dt_limits["overdamped contact gamma/k_Hertz"]
+        expect = min(1.8 * well, 1.4 * contact_limit)
+        assert (1.4 * contact_limit < 1.8 * well) == (binds == "contact")
+        assert 0.97 * expect <= deck.dt_s <= expect
+        assert ("numerics.dt_safety 1.8 capped at 1.4 x the overdamped contact" in deck.text()) == (binds == "contact")
 
 
 def test_explicit_dt_up_to_the_bound_is_accepted_with_the_warning_and_beyond_refused():

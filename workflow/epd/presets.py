@@ -16,8 +16,10 @@ spreads), at 0.31 and 0.22 of the reference's CPU. Single knobs:
 
 - ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
   the well-resolution limit cost the flocculated deposit at most 1.6 spreads; 2x the contact limit lost one
-  stable run of four ("Pair distance < table inner cutoff"), 1.8x none. Hard limits (contacts that carry the
-  DLVO attraction in the primary minimum) are never scaled above 1x.
+  stable run of four ("Pair distance < table inner cutoff"), 1.8x none, and 1.8x the contact limit stopped all four
+  flocculated runs (with the well at 0.2/kappa, where it binds), 1.4x none: so the unbonded contact limit takes at
+  most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``) and fast's 1.8 applies in full to the other limits. Hard
+  limits (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x.
 - ``well_resolution_debye`` 0.2 is not in any preset. Alone it is 1.9x cheaper on the flocculated scene with
   packing lower by 0.031 (2.0 spreads) in every seed; with fast's other values the contact limit binds instead,
   and 1.8x of it blew up all four flocculated runs.

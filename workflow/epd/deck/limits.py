@@ -26,7 +26,8 @@ BARRIER_KT = 15.0
 #: are accuracy limits: for a gamma/k limit, overdamped explicit Euler multiplies a contact's deviation by
 #: 1 - dt k/gamma per step, monotone up to 1x, oscillating but decaying below 2x (|1 - 1.8| = 0.8 per step), growing
 #: beyond. 1.8 keeps a 10 % margin under 2 for the stiffness at the largest load; the reduced accuracy study kept
-#: the three paper scenes' outcomes at 2x and lost paper_stable at 4x.
+#: the three paper scenes' outcomes at 2x and lost paper_stable at 4x. A limit may cap it lower where a smaller
+#: margin was measured (Model.dt_limit_caps: the unbonded contact at 1.4x, effects/contact.py).
 DT_SAFETY_MAX = 1.8
 
 
@@ -61,9 +62,12 @@ def _round_down_2_digits(x: float) -> float:
     return math.floor(x / 10.0**e * (1 + 1e-12)) * 10.0**e
 
 
-def _scaled(safety: float, limits: dict[str, float], hard: set) -> dict[str, float]:
-    """Each limit times ``safety``, where a limit in ``hard`` takes at most 1 x itself."""
-    return {k: v * (min(safety, 1.0) if k in hard else safety) for k, v in limits.items()}
+def _scaled(safety: float, limits: dict[str, float], hard: set, caps: dict | None = None) -> dict[str, float]:
+    """Each limit times ``safety``, where a limit in ``hard`` takes at most 1 x itself and one in ``caps`` at most
+    its cap (``caps``: name -> (largest multiple, why))."""
+    caps = caps or {}
+    return {k: v * (min(safety, 1.0) if k in hard else min(safety, caps[k][0]) if k in caps else safety)
+            for k, v in limits.items()}
 
 
 def _time_step(model: Model) -> None:
@@ -125,13 +129,17 @@ def _time_step(model: Model) -> None:
             dt = 1e-6
             notes.append("no stiff interaction: auto dt = 1e-6 s")
         else:
-            scaled = _scaled(num["dt_safety"], limits, hard)
+            caps = model.dt_limit_caps if model.overdamped else {}
+            scaled = _scaled(num["dt_safety"], limits, hard, caps)
             binding = min(scaled, key=lambda k: scaled[k])
             dt = _round_down_2_digits(scaled[binding])
             if num["dt_safety"] > 1 and binding in hard:
                 why = ("a contact loaded by a reachable DLVO attraction rattles out of its primary minimum above it"
                        if model.overdamped else "the margin above 1x is measured for the overdamped integrator only")
                 notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {binding} limit: {why}")
+            elif binding in caps and num["dt_safety"] > caps[binding][0]:
+                cap, why = caps[binding]
+                notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at {cap:g} x the {binding} limit: {why}")
     elif dt > (cap := min(_scaled(DT_SAFETY_MAX, limits, hard).values(), default=math.inf)):
         suggest = _round_down_2_digits(min(num["dt_safety"], 1.0) * limit)
         if not num["allow_unstable_dt"]:

@@ -78,6 +78,8 @@ class Model:
     dt_limits: dict = field(default_factory=dict)
     dt_notes: list = field(default_factory=list)
     dt_hard_limits: set = field(default_factory=set)  # limits numerics.dt_safety > 1 must not exceed
+    # limit name -> (the largest multiple of it numerics.dt_safety may take, why): measured margins below DT_SAFETY_MAX
+    dt_limit_caps: dict = field(default_factory=dict)
     contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
     wall_overlap_frac: float = 0.0  # Hertz overlap under the largest wall load / radius
     wall_tables: list = field(default_factory=list)  # per type: {"type", "class", "table": PairTable, "y_cut"}
