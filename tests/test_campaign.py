@@ -271,7 +271,7 @@ def test_a_run_made_under_other_preset_values_is_refused_by_the_table(tmp_path):
         rows(man, tmp_path)
     msg = str(err.value)
     assert f"{stale.parent} was made with numerics.dt_safety = 1.2" in msg
-    assert f"now resolves it to {PRESETS['fast']['dt_safety']}" in msg and "preset fast changed" in msg
+    assert f"now resolves it to {PRESETS['fast']['dt_safety']}" in msg and "(preset fast or a default changed since the run)" in msg
     assert "rerun it" in msg and "\n" not in msg
     # a key the recorded scene lacks (added by a later epd, whose default keeps old runs valid) is no difference
     rec["scene"]["numerics"]["dt_safety"] = PRESETS["fast"]["dt_safety"]

@@ -121,7 +121,8 @@ def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
         key, old, new = diff[0]
         more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
         preset = (recorded.get("numerics") or {}).get("preset")
-        why = f"preset {preset} changed" if preset and key.startswith("numerics.") else "a default changed"
+        why = (f"preset {preset} or a default changed" if preset and key.startswith("numerics.")
+               else "a default changed")
         raise UserError(f"run {folder} was made with {key} = {short(old)}, but its scene {scene_path} now resolves "
                         f"it to {short(new)}{more} ({why} since the run); its outcomes belong to the old value: "
                         f"rerun it (delete the run folder, or snakemake --forcerun campaign_scene)")

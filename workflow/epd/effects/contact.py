@@ -84,10 +84,9 @@ class Contact(Effect):
     def to_lammps(self, ctx) -> str:
         args = self.model_args(ctx)
         if ctx.model.overdamped:
-            style = "gran/hertz/history"
             lines = ["# pair_style gran/hertz/history kn kt gamma_n gamma_t mu dampflag: F_n = kn sqrt(R*) delta^1.5, "
                      "F_t = kt a s <= mu F_n (a = sqrt(R* delta)); no damping",
-                     f"pair_coeff * * {style + ' ' if ctx.pair_hybrid else ''}".rstrip()]
+                     "pair_coeff * * gran/hertz/history" if ctx.pair_hybrid else "pair_coeff * *"]
         else:
             sub = "granular " if ctx.pair_hybrid else ""
             lines = ["# pair_coeff * * [granular] hertz/material E damping nu tangential mindlin k_t x_gamma_t mu",

@@ -25,7 +25,7 @@ def effective_modulus(young1_Pa, poisson1, young2_Pa=None, poisson2=None):
 
 
 def effective_shear_modulus(young_Pa, poisson):
-    """Mindlin effective shear modulus G* = 1 / (2 (2-nu)(1+nu)/E x 2) of two bodies of one material, in Pa.
+    """Mindlin effective shear modulus of two bodies of one material, G* = E / (4 (2-nu)(1+nu)), in Pa.
 
     G* = 1/((2-nu1)/G1 + (2-nu2)/G2) with G = E/(2 (1+nu)); the tangential contact stiffness is 8 G* a,
     a = sqrt(R* delta) the contact radius (LAMMPS ``tangential mindlin NULL``).
