@@ -41,7 +41,8 @@ def test_time_step_ten_times_over_its_limit_is_refused_with_the_limit_and_a_step
     with pytest.raises(InputError) as err:
         _small(0.01, numerics={"dt_s": 10 * limit})
     msg = str(err.value)
-    assert "\n" not in msg and msg.startswith("numerics.dt_s:") and f"<= {1.8 * limit:.3g} s (1.8 x the limit" in msg
+    # the unbonded contact binds, and an explicit dt_s takes at most 1.4x it (SOFT_CONTACT_SAFETY_MAX)
+    assert "\n" not in msg and msg.startswith("numerics.dt_s:") and f"<= {1.4 * limit:.3g} s (1.4 x the limit" in msg
     assert "gamma/k_Hertz" in msg and "try dt_s: 2.7e-07" in msg
 
 

@@ -120,13 +120,21 @@ def test_the_contact_cap_leaves_the_other_limits_at_dt_safety():
 
 
 def test_explicit_dt_up_to_the_bound_is_accepted_with_the_warning_and_beyond_refused():
+    """An explicit dt_s obeys the caps dt_safety does: on this contact-bound scene 1.4x the unbonded contact limit
+    (SOFT_CONTACT_SAFETY_MAX), not DT_SAFETY_MAX's 1.8x; the refusal names the cap and the limit."""
     from epd.deck import build_deck
 
-    limit = build_deck(scene_from_dict(_raw())).dt_limit_s
-    deck = build_deck(scene_from_dict(_raw(dt_s=1.5 * limit)))
+    base = build_deck(scene_from_dict(_raw()))
+    limit = base.dt_limit_s
+    assert min(base.dt_limits, key=base.dt_limits.get) == "overdamped contact gamma/k_Hertz"
+    deck = build_deck(scene_from_dict(_raw(dt_s=1.3 * limit)))
     assert any("TIME STEP BEYOND THE ACCURACY LIMIT" in w and "numerics.dt_s" in w for w in deck.warnings)
-    with pytest.raises(InputError, match="numerics.dt_s"):
-        build_deck(scene_from_dict(_raw(dt_s=1.9 * limit)))
+    for factor in (1.5, 1.9):
+        with pytest.raises(InputError) as err:
+            build_deck(scene_from_dict(_raw(dt_s=factor * limit)))
+        msg = str(err.value)
+        assert msg.startswith("numerics.dt_s:") and "\n" not in msg
+        assert f"<= {1.4 * limit:.3g} s (1.4 x the limit {limit:.3g} s, overdamped contact gamma/k_Hertz)" in msg
 
 
 def test_a_reachable_primary_minimum_caps_dt_safety_at_the_contact_limit():

@@ -37,9 +37,9 @@ secondary well beyond 0.5 kT (effects/brownian.py ``debye_structure``). The Hert
 overlap where the Hertz force balances the largest compressive load: the drift/gravity push plus,
 when the primary minimum is reachable (no barrier above 15 kT that the push cannot overcome), the
 deepest DLVO attraction. ``dt_s: auto`` takes ``dt_safety`` x the smallest limit (up to ``limits.DT_SAFETY_MAX``
-= 1.8, below explicit Euler's 2 gamma/k; a limit in ``model.dt_hard_limits``, the contact loaded by a reachable
-primary minimum, takes at most 1x, and so does every limit of an inertial integrator; one in ``model.dt_limit_caps`` at most its cap, the unbonded contact 1.4x); above 1x Deck.warnings, the header and run.json say so. A ``dt_s`` beyond
-that is refused with the limit and a suggested step, unless ``numerics.allow_unstable_dt`` (then they warn). The Hertz overlap under that load must stay within numerics.table_inner_overlap / 3 of the
+= 1.8, below explicit Euler's 2 gamma/k; a limit in ``model.dt_limit_caps`` takes at most its cap: the contact
+loaded by a reachable primary minimum 1x, the unbonded contact 1.4x; every limit of an inertial integrator 1x);
+above 1x Deck.warnings, the header and run.json say so. A ``dt_s`` beyond the same bound is refused with the limit and a suggested step, unless ``numerics.allow_unstable_dt`` (then they warn). The Hertz overlap under that load must stay within numerics.table_inner_overlap / 3 of the
 contact distance (the tables' reach; for the electrode tables 2 x that of the radius): a contact softened below
 the DLVO attraction is refused at build (naming the softening that works) instead of stopping LAMMPS mid-run
 with "Pair distance < table inner cutoff" the first time two particles coagulate.

@@ -27,7 +27,8 @@ BARRIER_KT = 15.0
 #: 1 - dt k/gamma per step, monotone up to 1x, oscillating but decaying below 2x (|1 - 1.8| = 0.8 per step), growing
 #: beyond. 1.8 keeps a 10 % margin under 2 for the stiffness at the largest load; the reduced accuracy study kept
 #: the three paper scenes' outcomes at 2x and lost paper_stable at 4x. A limit may cap it lower where a smaller
-#: margin was measured (Model.dt_limit_caps: the unbonded contact at 1.4x, effects/contact.py).
+#: margin was measured (Model.dt_limit_caps: the unbonded contact at 1.4x, a contact bonded by a reachable primary
+#: minimum at 1x, effects/contact.py); an explicit dt_s obeys the same caps.
 DT_SAFETY_MAX = 1.8
 
 
@@ -62,12 +63,19 @@ def _round_down_2_digits(x: float) -> float:
     return math.floor(x / 10.0**e * (1 + 1e-12)) * 10.0**e
 
 
-def _scaled(safety: float, limits: dict[str, float], hard: set, caps: dict | None = None) -> dict[str, float]:
-    """Each limit times ``safety``, where a limit in ``hard`` takes at most 1 x itself and one in ``caps`` at most
-    its cap (``caps``: name -> (largest multiple, why))."""
-    caps = caps or {}
-    return {k: v * (min(safety, 1.0) if k in hard else min(safety, caps[k][0]) if k in caps else safety)
-            for k, v in limits.items()}
+def _caps(model: Model, limits: dict[str, float]) -> dict[str, tuple[float, str]]:
+    """Each limit's largest multiple and why (name -> (cap, why)): ``DT_SAFETY_MAX`` unless its effect measured a
+    smaller margin (``Model.dt_limit_caps``); every limit of an inertial integrator 1x (each is half the linear
+    stability edge of its mode in both integrators, but the margin above 1x is measured for overdamped Euler only,
+    in the study's 2x runs)."""
+    if not model.overdamped:
+        return {k: (1.0, "the margin above 1x is measured for the overdamped integrator only") for k in limits}
+    return {k: model.dt_limit_caps.get(k, (DT_SAFETY_MAX, "")) for k in limits}
+
+
+def _scaled(safety: float, limits: dict[str, float], caps: dict[str, tuple[float, str]]) -> dict[str, float]:
+    """Each limit times ``safety``, but at most its cap times itself."""
+    return {k: v * min(safety, caps[k][0]) for k, v in limits.items()}
 
 
 def _time_step(model: Model) -> None:
@@ -121,30 +129,25 @@ def _time_step(model: Model) -> None:
     which = min(limits, key=lambda k: limits[k]) if limits else ""
     dt = num["dt_s"]
     unstable = False
-    # every limit is half the linear stability edge of its mode, in both integrators; the margin above 1x is
-    # measured for overdamped Euler only (the study's 2x runs), so an inertial integrator's limits are all hard
-    hard = set(model.dt_hard_limits) if model.overdamped else set(limits)
+    caps = _caps(model, limits)
     if dt == "auto":
         if not math.isfinite(limit):
             dt = 1e-6
             notes.append("no stiff interaction: auto dt = 1e-6 s")
         else:
-            caps = model.dt_limit_caps if model.overdamped else {}
-            scaled = _scaled(num["dt_safety"], limits, hard, caps)
+            scaled = _scaled(num["dt_safety"], limits, caps)
             binding = min(scaled, key=lambda k: scaled[k])
             dt = _round_down_2_digits(scaled[binding])
-            if num["dt_safety"] > 1 and binding in hard:
-                why = ("a contact loaded by a reachable DLVO attraction rattles out of its primary minimum above it"
-                       if model.overdamped else "the margin above 1x is measured for the overdamped integrator only")
-                notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at 1 x the {binding} limit: {why}")
-            elif binding in caps and num["dt_safety"] > caps[binding][0]:
-                cap, why = caps[binding]
+            cap, why = caps[binding]
+            if num["dt_safety"] > cap:
                 notes.append(f"numerics.dt_safety {num['dt_safety']:g} capped at {cap:g} x the {binding} limit: {why}")
-    elif dt > (cap := min(_scaled(DT_SAFETY_MAX, limits, hard).values(), default=math.inf)):
+    elif limits and dt > (bound := min((bounds := _scaled(DT_SAFETY_MAX, limits, caps)).values())):
+        # an explicit step obeys the same caps as dt_safety: the largest multiple each limit was measured to take
+        at = min(bounds, key=lambda k: bounds[k])
         suggest = _round_down_2_digits(min(num["dt_safety"], 1.0) * limit)
         if not num["allow_unstable_dt"]:
-            raise InputError("numerics.dt_s", dt, f"<= {cap:.3g} s ({cap / limit:.2g} x the limit {limit:.3g} s, "
-                             f"{which}); try dt_s: {suggest:g} or 'auto' "
+            raise InputError("numerics.dt_s", dt, f"<= {bound:.3g} s ({bound / limits[at]:.2g} x the limit "
+                             f"{limits[at]:.3g} s, {at}); try dt_s: {suggest:g} or 'auto' "
                              "(or soften contacts with numerics.contact_softening)")
         unstable = True
         model.warnings.append(f"UNSTABLE TIME STEP (numerics.allow_unstable_dt): dt = {dt:.3g} s is {dt / limit:.3g} x "

@@ -77,8 +77,8 @@ class Model:
     dt_s: float = 0.0
     dt_limits: dict = field(default_factory=dict)
     dt_notes: list = field(default_factory=list)
-    dt_hard_limits: set = field(default_factory=set)  # limits numerics.dt_safety > 1 must not exceed
-    # limit name -> (the largest multiple of it numerics.dt_safety may take, why): measured margins below DT_SAFETY_MAX
+    # limit name -> (the largest multiple of it numerics.dt_safety or dt_s may take, why): measured margins below
+    # limits.DT_SAFETY_MAX (1 for a limit that must not be exceeded at all)
     dt_limit_caps: dict = field(default_factory=dict)
     contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
     wall_overlap_frac: float = 0.0  # Hertz overlap under the largest wall load / radius

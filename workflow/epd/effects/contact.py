@@ -171,5 +171,6 @@ class Contact(Effect):
         if bonded:
             # a contact loaded by a reachable DLVO attraction (held at h_min) rattles out of its primary minimum
             # above this limit: measured at 1.73x (tests/test_well_resolution.py), most pairs bounced 5-10 nm out
-            model.dt_hard_limits.add(name)
+            model.dt_limit_caps[name] = (1.0, "a contact loaded by a reachable DLVO attraction rattles out of its "
+                                         "primary minimum above it")
         return {name: lim}
