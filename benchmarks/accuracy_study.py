@@ -198,9 +198,45 @@ def _interrupted(res: dict) -> bool:
     return err.startswith("RunInterrupted") or err == "run process failed"
 
 
-def run_in_child(spec: dict, runs: Path) -> dict:
+def stale_key(spec: dict, folder: Path) -> str | None:
+    """Why a recorded run no longer stands for its spec, or None: the first key where the scene it ran
+    (``run/run.json`` ``scene``) differs from what the spec resolves to now.
+
+    A run's id hashes its spec, and a preset row's spec names the preset, not its values: when a
+    preset's values or a schema default change, the old result would silently stand for the new
+    setting (the campaign table refuses such runs for the same reason, epd.campaign.table). Runs
+    without a run.json (refused at build) have nothing to compare. Not caught: a code change that
+    moves dt under an unchanged scene; the CSV header names the commit.
+    """
+    from epd.campaign.table import scene_differences
+    from epd.scene import scene_from_dict
+
+    meta = folder / "run" / "run.json"
+    if not meta.exists():
+        return None
+    recorded = json.loads(meta.read_text()).get("scene")
+    if recorded is None:
+        return None
+    now = scene_from_dict(scene_dict(spec["state"], spec["size"], spec["change"], spec["seed"])).to_dict()
+    derived = {"numerics.dt_s", "numerics.allow_unstable_dt"} if "dt_factor" in spec["change"] else set()
+    diff = [d for d in scene_differences(recorded, now) if d[0] not in derived]
+    return f"{diff[0][0]} was {diff[0][1]!r}, resolves to {diff[0][2]!r} now" if diff else None
+
+
+def run_in_child(spec: dict, runs: Path, report_only: bool = False) -> dict | None:
+    """Run one spec in a child process, or reuse its recorded result; None: ``report_only`` and no current result."""
     folder = runs / run_id(spec)
     done = folder / "result.json"
+    if done.exists() and (why := stale_key(spec, folder)):
+        # never delete a run: the old one moves aside, with the reason, and the spec runs again
+        aside = runs.parent / "superseded" / f"{folder.name}_{time.strftime('%Y%m%dT%H%M%S')}"
+        aside.parent.mkdir(parents=True, exist_ok=True)
+        shutil.move(str(folder), aside)
+        (aside / "superseded.txt").write_text(why + "\n")
+        print(f"accuracy_study: {folder.name}: {why}; moved to {aside}"
+              + ("" if report_only else ", running it again"), flush=True)
+    if report_only and (not done.exists() or _interrupted(json.loads(done.read_text()))):
+        return None
     if done.exists() and _interrupted(json.loads(done.read_text())):
         # stopped by a signal (the study was interrupted), not failed: run it again on restart
         done.unlink()
@@ -397,7 +433,11 @@ def main(argv=None):
     results = []
     if args.report:
         for p in sorted(runs.glob("*/result.json")):
-            results.append(run_in_child(json.loads(p.read_text())["spec"], runs))
+            r = run_in_child(json.loads(p.read_text())["spec"], runs, report_only=True)
+            if r is not None:
+                results.append(r)
+        if not results:
+            raise SystemExit(f"accuracy_study: --report: no runs in {runs}; run the study first (without --report)")
         return report(out, results)
     t0 = time.perf_counter()
     with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:

@@ -100,3 +100,35 @@ def test_accuracy_study_reruns_an_interrupted_run_on_restart(tmp_path):
     assert json.loads(stopped.read_text())["error"] is None and "outcomes" in json.loads(stopped.read_text())
     assert kept.read_text() == kept_before
     assert all(r["failed"] == "0" for r in read_csv(tmp_path / "study.csv"))
+
+
+def test_accuracy_study_moves_a_run_whose_scene_is_not_current_aside_and_runs_it_again(tmp_path):
+    """A run id hashes the spec, and a preset row names its preset, not its values: a recorded run whose scene
+    (run.json) differs from what its spec resolves to now (a preset value or default changed) must not stand for
+    the new setting. --report leaves it out and says why; a study run moves it aside (kept, with the reason) and
+    runs it again. --report with no runs says so, without a traceback."""
+    cmd = [sys.executable, str(BENCH / "accuracy_study.py"), "--tiny", "--out", str(tmp_path)]
+    empty = subprocess.run(cmd + ["--report"], capture_output=True, text=True, timeout=600)
+    assert empty.returncode != 0 and "--report: no runs in" in empty.stderr and "Traceback" not in empty.stderr
+    assert subprocess.run(cmd, capture_output=True, text=True, timeout=600).returncode == 0
+    (stale,) = (tmp_path / "runs").glob("stable_noise_*")
+    meta = stale / "run" / "run.json"
+    rec = json.loads(meta.read_text())
+    assert rec["scene"]["numerics"]["state_bins"] == 2
+    rec["scene"]["numerics"]["state_bins"] = 3  # as if the run had been made before a default changed
+    meta.write_text(json.dumps(rec))
+
+    out = subprocess.run(cmd + ["--report"], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert f"{stale.name}: numerics.state_bins was 3, resolves to 2 now; moved to" in out.stdout
+    assert {r["setting"] for r in read_csv(tmp_path / "study.csv")} == {"reference"}
+    (aside,) = (tmp_path / "superseded").iterdir()
+    assert "numerics.state_bins was 3" in (aside / "superseded.txt").read_text()
+    assert json.loads((aside / "run" / "run.json").read_text())["scene"]["numerics"]["state_bins"] == 3
+
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    again = json.loads((stale / "result.json").read_text())
+    assert again["error"] is None and again["outcomes"]["state"] == "stable"
+    assert json.loads(meta.read_text())["scene"]["numerics"]["state_bins"] == 2
+    assert {r["setting"] for r in read_csv(tmp_path / "study.csv")} == {"reference", "rng uniform"}
