@@ -283,3 +283,28 @@ def test_a_run_made_under_other_preset_values_is_refused_by_the_table(tmp_path):
     stale.write_text(json.dumps(rec))
     with pytest.raises(UserError, match=r"particles.hamaker_J = 1e-20, .* \(a default changed since the run\)"):
         rows(man, tmp_path)
+
+
+def test_run_priority_orders_points_by_their_estimated_length(tmp_path):
+    """Campaign.run_priority: 100 log10(particles x steps / tasks), steps from epd.deck.time_step_plan, which
+    is the deck's own (dt_s, n_steps); a scene refused at build gets 0 (its run reports the error)."""
+    import math
+
+    from epd.deck import build_deck, time_step_plan
+    from epd.scene import scene_from_dict
+
+    spec = {"base_scene": "paper_stable", "seeds": [1], "preset": "balanced",
+            "points": [{"label": "stable"}, {"label": "coagulated", "suspension.mg_mM": 8.0},
+                       {"label": "longer", "process.duration_s": 6.0},
+                       {"label": "refused", "numerics.contact_softening": 1e-12}]}
+    c = load_campaign("c", spec, tmp_path)
+    prio = {p.label: c.run_priority(p.id) for p in c.points}
+    stable = scene_from_dict(c.points[0].run_scene(1))
+    deck = build_deck(stable)
+    assert time_step_plan(stable) == (deck.dt_s, deck.n_steps)
+    assert prio["stable"] == int(100 * math.log10(1 + 300 * deck.n_steps))
+    assert prio["longer"] - prio["stable"] == pytest.approx(100 * math.log10(3), abs=1)  # 3x the steps
+    assert prio["coagulated"] > prio["longer"]  # its bonded contacts take a time step 20x smaller
+    assert prio["refused"] == 0
+    capped = load_campaign("c", {**spec, "steps": 1000}, tmp_path)
+    assert capped.run_priority(capped.points[0].id) == int(100 * math.log10(1 + 300 * 1000))

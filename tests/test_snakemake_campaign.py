@@ -263,3 +263,21 @@ def test_an_interrupted_campaign_reruns_only_what_is_missing(tmp_path):
         assert (p / "run.json").stat().st_mtime_ns == mtime, f"{p} was redone"
     assert len(read_table(wd / "results/campaigns/tiny/table.csv")) == 4
     assert not list(runs.glob("*/*.partial"))
+
+
+def test_the_longest_runs_start_first(tmp_path):
+    """With more runs than cores Snakemake starts them by priority (Campaign.run_priority, the estimated
+    atom-steps per task): four points listed shortest first run longest first on one core (by chance: 1 in 24)."""
+    wd = workdir_with_tiny(tmp_path)
+    points = [{"label": label, "process.duration_s": t} for label, t in (("short", 0.001), ("mid", 0.002),
+                                                                          ("long", 0.004), ("longest", 0.006))]
+    cfg = {"scenes": [], "campaigns": {"order": {"base_scene": "config/scenes/tiny.yaml", "seeds": [1],
+                                                 "points": points,
+                                                 "resources": {"run": {"runtime_min": 10, "mem_mb": 500}}}}}
+    (wd / "order.yaml").write_text(yaml.safe_dump(cfg))
+    _, out = snakemake(wd, "--cores", "1", configfile="order.yaml")
+    manifest = json.loads((wd / "results" / "campaigns" / "order" / "manifest.json").read_text())
+    label = {p["id"]: p["label"] for p in manifest["points"]}
+    started = re.findall(r"rule campaign_run:\s*\n(?:.*\n)*?\s*wildcards: campaign=order, point=(p[0-9a-f]+), seed=1",
+                         out)
+    assert [label[p] for p in started] == ["longest", "long", "mid", "short"], out[-3000:]

@@ -25,6 +25,8 @@ rule campaign_scene:
         + [f"axis {k} = {v}" for k, v in sorted(CAMPAIGNS[wc.campaign].point(wc.point).axes.items())],
     log:
         "logs/campaigns/{campaign}/scene/{point}_seed{seed}.log",
+    # one above its run's: a long run's scene is written before shorter runs take the cores
+    priority: lambda wc: CAMPAIGNS[wc.campaign].run_priority(wc.point) + 1
     run:
         from epd.campaign.spec import write_scene_job
 
@@ -42,6 +44,8 @@ rule campaign_run:
         epd_version=EPD_VERSION,
     log:
         "logs/campaigns/{campaign}/run/{point}_seed{seed}_np1.log",
+    # longest first (estimated atom-steps per task): the short runs fill in around the long ones
+    priority: lambda wc: CAMPAIGNS[wc.campaign].run_priority(wc.point)
     benchmark:
         "logs/benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np1.tsv"
     threads: 1
@@ -70,6 +74,8 @@ rule campaign_run_mpi:
         epd_version=EPD_VERSION,
     log:
         "logs/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.log",
+    # longest first (estimated atom-steps per task): the short runs fill in around the long ones
+    priority: lambda wc: CAMPAIGNS[wc.campaign].run_priority(wc.point)
     benchmark:
         "logs/benchmarks/campaigns/{campaign}/run/{point}_seed{seed}_np{np}.tsv"
     # locally the n ranks occupy n cores; under Slurm the job gets n tasks of one CPU each

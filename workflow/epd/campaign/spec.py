@@ -131,6 +131,20 @@ class Campaign:
                 return p
         raise KeyError(f"campaign {self.name!r} has no point {pid!r}")
 
+    def run_priority(self, pid: str) -> int:
+        """The Snakemake priority of point ``pid``'s runs: 100 log10 of their estimated length in atom-steps
+        per MPI task (particles x steps / tasks; the steps from :func:`epd.deck.time_step_plan`, or the
+        campaign's ``steps`` when fewer; one unit is 2.3 %), so that with more runs than cores the longest
+        start first and the short ones fill in around them (a campaign's wall time is then close to its
+        total CPU / cores). Logarithmic to keep the numbers small for the ILP scheduler's objective.
+
+        0 when the scene cannot be estimated: the run job then reports the scene's error itself.
+        """
+        key = (pid, self.spec.get("steps"))
+        if key not in _PRIORITY:
+            _PRIORITY[key] = _estimated_priority(self.point(pid), self.spec.get("steps"), self.base_path.parent)
+        return _PRIORITY[key]
+
     def manifest(self) -> dict:
         """What the aggregate table needs: axes, seeds and per point its axis values and tasks."""
         return {"campaign": self.name, "axes": self.axes, "seeds": list(self.seeds),
@@ -139,6 +153,25 @@ class Campaign:
                 "points": [{"id": p.id, "axes": p.axes, "tasks": p.tasks, "seeds": list(self.point_seeds(p)),
                             **({"label": p.label} if p.label else {})}
                            for p in self.points]}
+
+
+#: (point id, campaign steps) -> priority: a point id hashes its scene, so an estimate holds for every seed
+_PRIORITY: dict[tuple[str, int | None], int] = {}
+
+
+def _estimated_priority(point: Point, steps: int | None, base_dir: Path) -> int:
+    from ..deck import time_step_plan
+    from ..errors import UserError
+    from ..scene import scene_from_dict
+
+    try:
+        scene = scene_from_dict(point.run_scene(1), base_dir=base_dir)  # dt does not depend on the seed
+        _, n_steps = time_step_plan(scene)
+    except (UserError, ValueError, OSError):  # InputError is a ValueError
+        return 0
+    if steps:
+        n_steps = min(n_steps, int(steps))
+    return int(100 * math.log10(1 + scene.to_dict()["particles"]["count"] * n_steps / max(1, point.tasks)))
 
 
 def axis_values(key: str, spec) -> list:

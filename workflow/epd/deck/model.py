@@ -182,6 +182,25 @@ def _wrap_conditions(data, profile):
 
 
 def build_model(scene: Scene) -> Model:
+    """The scene's model: state bins, cutoffs, time step, DLVO tables and the placed particles."""
+    model = _model_with_time_step(scene)
+    _build_tables(model)
+    if model.wall_dlvo:
+        _build_wall_tables(model)
+    _place(model)
+    return model
+
+
+def time_step_plan(scene: Scene) -> tuple[float, int]:
+    """``(dt_s, n_steps)`` of the deck ``scene`` builds, without building its tables or placing particles
+    (about 0.1 s for a paper scene, against up to 1 s for the model): what a scheduler needs to start the
+    longest runs first."""
+    model = _model_with_time_step(scene)
+    return model.dt_s, model.n_steps
+
+
+def _model_with_time_step(scene: Scene) -> Model:
+    """The model up to its time step (bins, cutoffs, limits); tables and placement are the caller's."""
     data = scene.to_dict()
     names = scene.effect_names
     s, num = data["suspension"], data["numerics"]
@@ -253,10 +272,6 @@ def build_model(scene: Scene) -> Model:
         _check_wall_dlvo(model)  # one LAMMPS group per atom type: checked on the merged bins
     _cutoffs(model)
     _time_step(model)
-    _build_tables(model)
-    if model.wall_dlvo:
-        _build_wall_tables(model)
-    _place(model)
     return model
 
 
