@@ -64,6 +64,7 @@ REFERENCE = {"dt_safety": 0.5, "table_tolerance": 1e-3, "table_max_points": 2000
 #: (knob, setting label, change): numerics overrides, or a special key handled in scene_and_deck
 KNOBS = [
     ("dt", "dt_safety 1 (the shipped dt)", {"numerics": {"dt_safety": 1.0}}),
+    ("dt", "1.4 x the dt limit", {"dt_factor": 1.4}),  # the margin the soft contact takes: does a hard limit?
     ("dt", "2 x the dt limit", {"dt_factor": 2.0}),
     ("dt", "4 x the dt limit", {"dt_factor": 4.0}),
     ("table_tolerance", "1e-2", {"numerics": {"table_tolerance": 1e-2}}),
