@@ -73,6 +73,7 @@ def work(tmp_path_factory):
     tolerance = _scene_data("default")
     tolerance["numerics"].update(table_tolerance=0.001, table_max_points=1000)
     (w / "tolerance.yaml").write_text(yaml.safe_dump(tolerance))
+    shutil.copy(Path(__file__).resolve().parents[1] / "config" / "campaigns" / "tiny.yaml", w / "campaigns.yaml")
     (w / "empty.lammpstrj").write_text("")
     (w / "notadump.lammpstrj").write_text("hello\nworld\n")
     shutil.copy(w / "binary.yaml", w / "binary.lammpstrj")
@@ -132,6 +133,14 @@ CASES = [
     ("potential-plot-missing-folder", ["potential", "--plot", "{w}/missing/v.png"], 2, ["does not exist"]),
     ("potential-plot-extension", ["potential", "--plot", "{w}/v.svgz"], 2, ["unknown file type"]),
     ("ph-plot-missing-folder", ["ph", "--plot", "{w}/missing/ph.png"], 2, ["does not exist"]),
+    # epd plan: config files and options
+    ("plan-missing-config", ["plan", "{w}/missing.yaml"], 2, ["missing.yaml", "No such file"]),
+    ("plan-binary-config", ["plan", "{w}/binary.yaml"], 2, ["not UTF-8"]),
+    ("plan-a-scene-not-a-config", ["plan", "{w}/radius5um.yaml"], 2, ["radius5um.yaml", "no campaigns"]),
+    ("plan-unknown-campaign", ["plan", "{w}/campaigns.yaml", "--campaign", "nope"], 2, ["--campaign", "'nope'", "tiny"]),
+    ("plan-rate-negative", ["plan", "{w}/campaigns.yaml", "--ns-per-atom-step", "-1"], 2, ["--ns-per-atom-step", "> 0"]),
+    ("plan-cores-zero", ["plan", "{w}/campaigns.yaml", "--cores", "0"], 2, ["--cores", ">= 1"]),
+    ("plan-root-missing", ["plan", "{w}/campaigns.yaml", "--root", "{w}/missing"], 2, ["--root", "existing folder"]),
     # usage
     ("run-no-args", ["run"], 2, ["epd run"]),
     ("unknown-command", ["frobnicate"], 2, ["invalid choice"]),

@@ -8,6 +8,7 @@ campaign that reruns only what is missing.
 
 import base64
 import json
+import math
 import os
 import re
 import shutil
@@ -281,3 +282,41 @@ def test_the_longest_runs_start_first(tmp_path):
     started = re.findall(r"rule campaign_run:\s*\n(?:.*\n)*?\s*wildcards: campaign=order, point=(p[0-9a-f]+), seed=1",
                          out)
     assert [label[p] for p in started] == ["longest", "long", "mid", "short"], out[-3000:]
+
+
+def test_plan_says_what_is_done_what_is_left_and_which_folders_are_no_longer_points(done):
+    """`epd plan`: after the campaign nothing is left; with one axis value changed, the new points' runs are
+    left at their decks' atom-steps times the ns per atom-step the campaign's completed runs took, and the
+    old points' folders are named (and kept)."""
+    epd = [str(Path(sys.executable).parent / "epd"), "plan", "--root", str(done), "--cores", "2"]
+    out = subprocess.run(epd + [str(done / "tiny.yaml")], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "campaign tiny: 8 runs, 8 done" in out.stdout and "nothing left to run" in out.stdout
+    assert "no longer points" not in out.stdout
+
+    spec = yaml.safe_load((done / "tiny.yaml").read_text())
+    spec["campaigns"]["tiny"]["axes"]["domain.suspension.fraction"] = [0.2, 0.25]
+    spec["campaigns"]["tiny"].pop("mpi_points")  # it named a 0.3 point
+    (done / "plan_edited.yaml").write_text(yaml.safe_dump(spec, sort_keys=False))
+    out = subprocess.run(epd + [str(done / "plan_edited.yaml")], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "campaign tiny: 8 runs, 4 done" in out.stdout
+    old = load_campaign("tiny", yaml.safe_load((done / "tiny.yaml").read_text())["campaigns"]["tiny"], workdir=done)
+    new = load_campaign("tiny", spec["campaigns"]["tiny"], workdir=done)
+    gone = sorted({p.id for p in old.points} - {p.id for p in new.points})
+    assert len(gone) == 2 and f"2 point folders under {done}/results/campaigns/tiny/runs are no longer" in out.stdout
+    assert ", ".join(gone) in out.stdout and all((done / "results/campaigns/tiny/runs" / g).is_dir() for g in gone)
+    # the rate: total loop wall over total atom-steps of the campaign's completed single-task runs
+    runs = [json.loads(m.read_text()) for m in (done / "results/campaigns/tiny/runs").glob("p*/seed*_np1/run.json")]
+    ns = 1e9 * sum(r["wall_time_s"] for r in runs) / sum(r["natoms"] * r["steps"] for r in runs)
+    left = 0.0
+    for p in new.points:
+        plan = new.run_plan(p.id)
+        assert plan.particles == 30 and plan.steps == math.ceil(0.002 / plan.dt_s - 1e-9)
+        line = next(ln for ln in out.stdout.splitlines() if ln.strip().startswith(p.id))
+        assert f"{plan.atom_steps:.3g}" in line
+        if p.axes["domain.suspension.fraction"] == 0.25:
+            assert f"{ns:.0f} (campaign)" in line and " 2    0 " in line
+            left += 2 * plan.atom_steps * ns * 1e-9
+    m = re.search(r"CPU left: ([0-9.]+) (s|min)", out.stdout)
+    assert m and float(m.group(1)) * (60 if m.group(2) == "min" else 1) == pytest.approx(left, rel=0.05, abs=0.6)

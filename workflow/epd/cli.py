@@ -30,6 +30,7 @@ COMMANDS = [
     "figure",
     "demo",
     "cache",
+    "plan",
 ]
 
 

@@ -6,6 +6,8 @@ The Snakemake rules (workflow/rules/campaign.smk) only declare files and call in
   with content-hashed ids, write each run's scene;
 - :mod:`epd.campaign.table`: finish a run folder atomically, the aggregate table (one row per run),
   the per-point summary of replicas;
+- :mod:`epd.campaign.plan`: what a campaign's runs cost before they run and what is left of it
+  (``epd plan``);
 - :mod:`epd.plotting.phase_diagram`: the Fig. 4 style diagram drawn from the table;
 - ``python -m epd.campaign table|figure|finish``: what the rules' shell commands call.
 """

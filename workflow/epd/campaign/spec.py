@@ -131,19 +131,24 @@ class Campaign:
                 return p
         raise KeyError(f"campaign {self.name!r} has no point {pid!r}")
 
-    def run_priority(self, pid: str) -> int:
-        """The Snakemake priority of point ``pid``'s runs: 100 log10 of their estimated length in atom-steps
-        per MPI task (particles x steps / tasks; the steps from :func:`epd.deck.time_step_plan`, or the
-        campaign's ``steps`` when fewer; one unit is 2.3 %), so that with more runs than cores the longest
-        start first and the short ones fill in around them (a campaign's wall time is then close to its
-        total CPU / cores). Logarithmic to keep the numbers small for the ILP scheduler's objective.
-
-        0 when the scene cannot be estimated: the run job then reports the scene's error itself.
-        """
+    def run_plan(self, pid: str) -> RunPlan | None:
+        """What one run of point ``pid`` costs before it runs: its time step, steps and particles
+        (:func:`epd.deck.time_step_plan`, without tables; the campaign's ``steps`` when fewer), the same
+        for every seed. None when the deck would be refused (the run job then reports why)."""
         key = (pid, self.spec.get("steps"))
-        if key not in _PRIORITY:
-            _PRIORITY[key] = _estimated_priority(self.point(pid), self.spec.get("steps"), self.base_path.parent)
-        return _PRIORITY[key]
+        if key not in _PLANS:
+            _PLANS[key] = _run_plan(self.point(pid), self.spec.get("steps"), self.base_path.parent)
+        return _PLANS[key]
+
+    def run_priority(self, pid: str) -> int:
+        """The Snakemake priority of point ``pid``'s runs: 100 log10 of their atom-steps per MPI task
+        (:meth:`run_plan`; one unit is 2.3 %), so that with more runs than cores the longest start first
+        and the short ones fill in around them (a campaign's wall time is then close to its total CPU /
+        cores). Logarithmic to keep the numbers small for the ILP scheduler's objective; 0 for a point
+        whose deck would be refused.
+        """
+        plan = self.run_plan(pid)
+        return 0 if plan is None else int(100 * math.log10(1 + plan.atom_steps / max(1, self.point(pid).tasks)))
 
     def manifest(self) -> dict:
         """What the aggregate table needs: axes, seeds and per point its axis values and tasks."""
@@ -155,23 +160,34 @@ class Campaign:
                            for p in self.points]}
 
 
-#: (point id, campaign steps) -> priority: a point id hashes its scene, so an estimate holds for every seed
-_PRIORITY: dict[tuple[str, int | None], int] = {}
+@dataclass(frozen=True)
+class RunPlan:
+    """One run's size before it runs: time step (s), steps and particles."""
+
+    dt_s: float
+    steps: int
+    particles: int
+
+    @property
+    def atom_steps(self) -> int:
+        return self.particles * self.steps
 
 
-def _estimated_priority(point: Point, steps: int | None, base_dir: Path) -> int:
+#: (point id, campaign steps) -> plan: a point id hashes its scene, so a plan holds for every seed
+_PLANS: dict[tuple[str, int | None], RunPlan | None] = {}
+
+
+def _run_plan(point: Point, steps: int | None, base_dir: Path) -> RunPlan | None:
     from ..deck import time_step_plan
     from ..errors import UserError
     from ..scene import scene_from_dict
 
     try:
         scene = scene_from_dict(point.run_scene(1), base_dir=base_dir)  # dt does not depend on the seed
-        _, n_steps = time_step_plan(scene)
+        dt_s, n_steps = time_step_plan(scene)
     except (UserError, ValueError, OSError):  # InputError is a ValueError
-        return 0
-    if steps:
-        n_steps = min(n_steps, int(steps))
-    return int(100 * math.log10(1 + scene.to_dict()["particles"]["count"] * n_steps / max(1, point.tasks)))
+        return None
+    return RunPlan(dt_s, min(n_steps, int(steps)) if steps else n_steps, int(scene.to_dict()["particles"]["count"]))
 
 
 def axis_values(key: str, spec) -> list:
