@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from epd.errors import InputError
-from epd.presets import PRESETS, PROVISIONAL
+from epd.presets import PRESETS
 from epd.scene import SCHEMA, load_scene, scene_from_dict, shipped_scenes
 
 
@@ -52,7 +52,6 @@ def test_presets_are_ordered_by_resolution_and_valid():
     for p in PRESETS.values():
         for k, v in p.items():
             SCHEMA["numerics"][k].check(k, v)
-    assert isinstance(PROVISIONAL, bool)
 
 
 def test_unknown_preset_is_refused_with_the_key():

@@ -8,11 +8,13 @@ Presets set only resolution knobs (time-step safety, DLVO well resolution, table
 callback interval), never the model approximations a scene states itself (``h_min_nm``, ``contact_softening``,
 cutoffs), whose effect on the outcomes the accuracy study reports separately.
 
-The values rest on the full accuracy study (``benchmarks/accuracy_study.py --full``: 300 particles, 0.5 s at 10x
-the paper's current, 4 seeds, each setting paired with the reference of the same seed; README "Presets"), so far
-for the stable and flocculated states. Each preset as a whole kept the state in 8/8 runs; its packing and psi6
-moved by at most 1.5 (balanced) and 1.8 (fast) seed spreads, except balanced's flocculated psi6 (-0.20, 2.2
-spreads), at 0.31 and 0.22 of the reference's CPU. Single knobs:
+The values rest on the full accuracy study (``benchmarks/accuracy_study.py --full``: 300 particles at 10x the
+paper's current, 0.5 s for the stable and flocculated states and 0.1 s for the coagulated one, 4 seeds, each
+setting paired with the reference of the same seed; README "Presets"). Each preset as a whole kept the state in
+12/12 runs. Stable and flocculated: packing and psi6 moved by at most 1.5 (balanced) and 1.8 (fast) seed spreads,
+except balanced's flocculated psi6 (-0.20, 2.2 spreads), at 0.31 and 0.22 of the reference's CPU. Coagulated:
+f_primary within 1.3 spreads and t_c within 0.2, at 0.41 of the CPU for both (the hard contact limit binds, which
+no preset scales). Single knobs:
 
 - ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
   the well-resolution limit cost the flocculated deposit at most 1.6 spreads; 2x the contact limit lost one
@@ -27,13 +29,9 @@ spreads), at 0.31 and 0.22 of the reference's CPU. Single knobs:
   0.97x the CPU; fast as a whole did not show it (-0.022). Kept, with its error stated, until the presets
   change together with a rerun of the report's fast campaigns.
 - ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
-
-PROVISIONAL: the coagulated state has not been run at full size (the reduced study's 2 seeds only).
 """
 
 from __future__ import annotations
-
-PROVISIONAL = True
 
 #: preset name -> {numerics key: value}
 PRESETS: dict[str, dict[str, object]] = {
