@@ -193,8 +193,8 @@ def build_model(scene: Scene) -> Model:
 
 def time_step_plan(scene: Scene) -> tuple[float, int]:
     """``(dt_s, n_steps)`` of the deck ``scene`` builds, without building its tables or placing particles
-    (about 0.1 s for a paper scene, against up to 1 s for the model): what a scheduler needs to start the
-    longest runs first."""
+    (about 0.1 s for a paper scene, against 0.4-0.7 s for the whole model here): what a scheduler needs to
+    start the longest runs first, and ``epd plan`` to say what a campaign costs."""
     model = _model_with_time_step(scene)
     return model.dt_s, model.n_steps
 
