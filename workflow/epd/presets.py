@@ -21,7 +21,8 @@ no preset scales). Single knobs:
   stable run of four ("Pair distance < table inner cutoff"), 1.8x none, and 1.8x the contact limit stopped all four
   flocculated runs (with the well at 0.2/kappa, where it binds), 1.4x none: so the unbonded contact limit takes at
   most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``) and fast's 1.8 applies in full to the other limits. Hard
-  limits (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x.
+  limits (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x: 1.4x the
+  cluster contact limit stopped 4 of 4 coagulated runs (2x: 4 of 4), while every other knob there was free.
 - ``well_resolution_debye`` 0.2 is not in any preset. Alone it is 1.9x cheaper on the flocculated scene with
   packing lower by 0.031 (2.0 spreads) in every seed; with fast's other values the contact limit binds instead,
   and 1.8x of it blew up all four flocculated runs.
