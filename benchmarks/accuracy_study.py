@@ -87,6 +87,10 @@ KNOBS = [
     ("closure", "equilibrium", {"closure": "equilibrium"}),
     ("preset", "preset fast", {"preset": "fast"}),
     ("preset", "preset balanced", {"preset": "balanced"}),
+    # a candidate for fast: its table tolerance alone cost flocculated packing at no saving; the coarse well
+    # (safe since the contact cap) buys the time back
+    ("preset", "fast, tolerance 1e-3, well 0.2/kappa",
+     {"preset": "fast", "numerics": {"table_tolerance": 1e-3, "well_resolution_debye": 0.2}}),
 ]
 #: the reduced study's knobs, in the order they run (the most informative first: a partial study is usable)
 REDUCED_KNOBS = ["4 x the dt limit", "rng uniform", "1000", "2", "1e-2", "dt_safety 1 (the shipped dt)",
@@ -126,13 +130,13 @@ def scene_dict(state: str, size: str, change: dict, seed: int) -> dict:
     d["numerics"].update(REFERENCE)
     d["numerics"].update(b.get("numerics", {}))
     d["numerics"]["seed"] = seed
-    d["numerics"].update(change.get("numerics", {}))
     if "preset" in change:  # the preset's keys come from the preset, not from REFERENCE or the scene
         from epd.presets import PRESETS
 
         for key in PRESETS[change["preset"]]:
             d["numerics"].pop(key, None)
         d["numerics"]["preset"] = change["preset"]
+    d["numerics"].update(change.get("numerics", {}))  # after the preset: a candidate preset's own values win
     if "integrator" in change:
         d["integrator"] = change["integrator"]
     if "closure" in change:
