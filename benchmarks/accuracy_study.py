@@ -80,7 +80,7 @@ KNOBS = [
     ("well_resolution", "0.2/kappa, dt_safety 1.8", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.8}}),
     ("h_min", "4 nm", {"numerics": {"h_min_nm": 4.0}}),
     ("h_min", "1 nm", {"numerics": {"h_min_nm": 1.0}}),
-    ("cutoff", "edl_cutoff_debye 5", {"numerics": {"edl_cutoff_debye": 5.0}}),
+    ("cutoff", "cutoff_tolerance_kT 0.5", {"numerics": {"cutoff_tolerance_kT": 0.5}}),  # 10x the default
     ("contact_softening", "1e-4 (stiffer)", {"numerics": {"contact_softening": 1e-4}}),
     ("integrator", "dem", {"integrator": "dem"}),
     ("profile", "exact ierfc", {"profile": "exact"}),

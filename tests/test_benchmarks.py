@@ -132,3 +132,18 @@ def test_accuracy_study_moves_a_run_whose_scene_is_not_current_aside_and_runs_it
     assert again["error"] is None and again["outcomes"]["state"] == "stable"
     assert json.loads(meta.read_text())["scene"]["numerics"]["state_bins"] == 2
     assert {r["setting"] for r in read_csv(tmp_path / "study.csv")} == {"reference", "rng uniform"}
+
+
+def test_every_knob_of_the_accuracy_study_makes_a_valid_scene():
+    """A knob names scene keys; one whose key the schema dropped (an old edl_cutoff_debye) would only fail when its
+    runs start, hours into a full study."""
+    import accuracy_study as A
+    from epd.scene import scene_from_dict
+
+    for state in A.STATES:
+        for knob, label, change in A.KNOBS:
+            scene = scene_from_dict(A.scene_dict(state, "tiny", change, 11)).to_dict()
+            for key, value in change.get("numerics", {}).items():
+                assert scene["numerics"][key] == value, (state, label, key)
+            if "preset" in change:
+                assert scene["numerics"]["preset"] == change["preset"], (state, label)
