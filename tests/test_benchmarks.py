@@ -138,6 +138,7 @@ def test_every_knob_of_the_accuracy_study_makes_a_valid_scene():
     """A knob names scene keys; one whose key the schema dropped (an old edl_cutoff_debye) would only fail when its
     runs start, hours into a full study."""
     import accuracy_study as A
+
     from epd.scene import scene_from_dict
 
     for state in A.STATES:
