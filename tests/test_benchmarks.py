@@ -142,7 +142,7 @@ def test_every_knob_of_the_accuracy_study_makes_a_valid_scene():
     from epd.scene import scene_from_dict
 
     for state in A.STATES:
-        for knob, label, change in A.KNOBS:
+        for _, label, change in A.KNOBS:
             scene = scene_from_dict(A.scene_dict(state, "tiny", change, 11)).to_dict()
             for key, value in change.get("numerics", {}).items():
                 assert scene["numerics"][key] == value, (state, label, key)
