@@ -91,6 +91,9 @@ KNOBS = [
     # (safe since the contact cap) buys the time back
     ("preset", "fast, tolerance 1e-3, well 0.2/kappa",
      {"preset": "fast", "numerics": {"table_tolerance": 1e-3, "well_resolution_debye": 0.2}}),
+    # the same at dt_safety 1.2: it stopped 1 of 4 flocculated runs at 1.38x the contact limit
+    ("preset", "fast, tolerance 1e-3, well 0.2/kappa, dt_safety 1.2",
+     {"preset": "fast", "numerics": {"table_tolerance": 1e-3, "well_resolution_debye": 0.2, "dt_safety": 1.2}}),
 ]
 #: the reduced study's knobs, in the order they run (the most informative first: a partial study is usable)
 REDUCED_KNOBS = ["4 x the dt limit", "rng uniform", "1000", "2", "1e-2", "dt_safety 1 (the shipped dt)",

@@ -16,7 +16,8 @@ OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under
 #: limit assumes one load per contact; in a deposit under a strong field the lower contacts carry the drift of the
 #: particles above and are stiffer. Measured (benchmarks/accuracy_study.py --full, 300 particles at 10x the paper's
 #: current, 4 seeds each): 1.8x stopped 4 of 4 flocculated runs, 2x 1 of 4 stable ones ("Pair distance < table inner
-#: cutoff"); 1.4x ran all 8.
+#: cutoff"); at 1.38x (what 1.4 gives after rounding dt down) 15 of 16 ran, and the one that stopped was flocculated,
+#: with the well at 0.2/kappa, after 0.26 s. The margin is thin there: a run that stops says so with the step to use.
 SOFT_CONTACT_SAFETY_MAX = 1.4
 
 
@@ -159,7 +160,7 @@ class Contact(Effect):
         elif model.overdamped:
             name, lim = "overdamped contact gamma/k_Hertz", float(contact.overdamped_dt_limit(gmin, k_c))
             model.dt_limit_caps[name] = (SOFT_CONTACT_SAFETY_MAX, "beyond it contacts in a deposit under a strong field "
-                                         "blew up in the accuracy study (1.8x: 4 of 4 flocculated runs; 1.4x: 8 of 8 ran)")
+                                         "blew up in the accuracy study (1.8x: 4 of 4 flocculated runs stopped; 1.4x: 15 of 16 ran)")
         else:
             # velocity Verlet with the drag in post_force: half its stability edge for the stiffest mode, the
             # close-packed cluster's where contacts are bonded (a bonded pair at 1.1x its edge rattles out of
