@@ -19,16 +19,19 @@ no preset scales). Single knobs:
 - ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
   the well-resolution limit cost the flocculated deposit at most 1.6 spreads; 2x the contact limit lost one
   stable run of four ("Pair distance < table inner cutoff"), 1.8x none, and 1.8x the contact limit stopped all four
-  flocculated runs (with the well at 0.2/kappa, where it binds), 1.4x none: so the unbonded contact limit takes at
-  most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``) and fast's 1.8 applies in full to the other limits. Hard
+  flocculated runs (with the well at 0.2/kappa, where it binds), 1.38x (1.4 rounded down) 1 of 8 there and none
+  of 8 stable ones: so the unbonded contact limit takes at most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``)
+  and fast's 1.8 applies in full to the other limits. Hard
   limits (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x: 1.4x the
   cluster contact limit stopped 4 of 4 coagulated runs (2x: 4 of 4), while every other knob there was free.
 - ``well_resolution_debye`` 0.2 is not in any preset. Alone it is 1.9x cheaper on the flocculated scene with
   packing lower by 0.031 (2.0 spreads) in every seed; with fast's other values the contact limit binds instead,
   and 1.8x of it blew up all four flocculated runs.
 - ``table_tolerance`` 1e-2 (fast) alone lowered the flocculated packing by 0.065 (4.2 spreads) in every seed at
-  0.97x the CPU; fast as a whole did not show it (-0.022). Kept, with its error stated, until the presets
-  change together with a rerun of the report's fast campaigns.
+  0.97x the CPU; fast as a whole did not show it (-0.022). Kept, with its error stated.
+- The candidate "fast with table tolerance 1e-3 and the well at 0.2/kappa" (study row ``fast, tolerance 1e-3,
+  well 0.2/kappa``) was closer to the reference (flocculated packing -0.011, psi6 +0.043) at 0.14x its CPU, but
+  stopped 1 of 4 flocculated runs at 1.38x the contact limit, so it is not a preset: a preset must not stop.
 - ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
 """
 
