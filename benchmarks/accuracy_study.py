@@ -82,6 +82,9 @@ KNOBS = [
     ("h_min", "1 nm", {"numerics": {"h_min_nm": 1.0}}),
     ("cutoff", "cutoff_tolerance_kT 0.5", {"numerics": {"cutoff_tolerance_kT": 0.5}}),  # 10x the default
     ("contact_softening", "1e-4 (stiffer)", {"numerics": {"contact_softening": 1e-4}}),
+    # the Fig. 3 scenes' softening (5x softer than the paper scenes'); the coagulated deposit's held overlap
+    # needs the deeper tables, which change no force the particles feel
+    ("contact_softening", "2e-6 (softer)", {"numerics": {"contact_softening": 2e-6, "table_inner_overlap": 0.1}}),
     ("integrator", "dem", {"integrator": "dem"}),
     ("profile", "exact ierfc", {"profile": "exact"}),
     ("closure", "equilibrium", {"closure": "equilibrium"}),
