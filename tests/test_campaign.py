@@ -306,5 +306,12 @@ def test_run_priority_orders_points_by_their_estimated_length(tmp_path):
     assert prio["longer"] - prio["stable"] == pytest.approx(100 * math.log10(3), abs=1)  # 3x the steps
     assert prio["coagulated"] > prio["longer"]  # its bonded contacts take a time step 20x smaller
     assert prio["refused"] == 0
+    # the reason is the one line the run's build stops with (epd plan prints it)
+    by_label = {p.label: p.id for p in c.points}
+    assert c.refusal(by_label["stable"]) is None and c.run_plan(by_label["refused"]) is None
+    with pytest.raises(InputError) as err:
+        build_deck(scene_from_dict(c.point(by_label["refused"]).run_scene(1)))
+    assert c.refusal(by_label["refused"]) == " ".join(str(err.value).split())
+    assert c.refusal(by_label["refused"]).startswith("numerics.contact_softening: 1e-12 is not allowed")
     capped = load_campaign("c", {**spec, "steps": 1000}, tmp_path)
     assert capped.run_priority(capped.points[0].id) == int(100 * math.log10(1 + 300 * 1000))

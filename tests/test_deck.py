@@ -235,3 +235,17 @@ def test_deck_variables_refuse_a_second_value():
     assert ctx.var("x", 1.0) == ctx.var("x", 1.0) == "${x}"
     with pytest.raises(ValueError, match="registered twice"):
         ctx.var("x", 2.0)
+
+
+def test_an_overlap_refusal_offers_no_table_range_beyond_the_allowed_one():
+    """At 1e-12 softening the held overlap is 745 % of the contact distance: deeper tables cannot help (their
+    range ends at 0.5), so the refusal says to stiffen the contact, and its softening bound builds."""
+    import re
+
+    effects = ["van_der_waals", "double_layer", "contact", "drag"]
+    with pytest.raises(InputError) as err:
+        deck_of(effects, numerics={"contact_softening": 1e-12})
+    msg = str(err.value)
+    assert "raise table_inner_overlap" not in msg and "above its maximum 0.5" in msg, msg
+    softening = float(re.search(r"is not allowed; >= ([0-9.e+-]+):", msg).group(1))
+    deck_of(effects, numerics={"contact_softening": softening})

@@ -24,7 +24,8 @@ from .table import run_folder
 
 @dataclass(frozen=True)
 class PointPlan:
-    """One point: its runs, those done, one run's plan (None: its deck would be refused) and the rate used."""
+    """One point: its runs, those done, one run's plan (None: its deck would be refused, ``refusal`` says why)
+    and the rate used."""
 
     id: str
     label: str
@@ -33,6 +34,7 @@ class PointPlan:
     plan: RunPlan | None
     ns_per_atom_step: float | None
     rate_from: str  # "point", "campaign", "median of all", "given" or "" (no rate)
+    refusal: str | None = None
 
     @property
     def cpu_left_s(self) -> float | None:
@@ -84,7 +86,8 @@ def plan_campaign(campaign: Campaign, root: str | Path = ".", ns_per_atom_step: 
             rate, src = mine, "campaign"
         else:
             rate, src = every, "median of all" if every is not None else ""
-        out.append(PointPlan(p.id, p.label or str(i), len(seeds), done, campaign.run_plan(p.id), rate, src))
+        out.append(PointPlan(p.id, p.label or str(i), len(seeds), done, campaign.run_plan(p.id), rate, src,
+                             campaign.refusal(p.id)))
     return out
 
 
@@ -118,9 +121,9 @@ def format_plan(campaign: Campaign, points: list[PointPlan], orphans: list[tuple
         rate = "-" if p.ns_per_atom_step is None else f"{p.ns_per_atom_step:.0f} ({p.rate_from})"
         lines.append(f"  {p.id:14s} {p.label:{w}s} {p.runs:4d} {p.done:4d} {size} {rate:>20s} "
                      f"{_duration(p.cpu_left_s):>9s}")
-    refused = [p.label for p in points if p.plan is None]
-    if refused:
-        lines.append(f"  refused at build (its run job says why): {', '.join(refused)}")
+    for p in points:
+        if p.plan is None:
+            lines.append(f"  point {p.label} is refused at build: {p.refusal}")
     left = [p.cpu_left_s for p in points if p.done < p.runs]
     if not left:
         lines.append("  nothing left to run")

@@ -134,7 +134,16 @@ class Campaign:
     def run_plan(self, pid: str) -> RunPlan | None:
         """What one run of point ``pid`` costs before it runs: its time step, steps and particles
         (:func:`epd.deck.time_step_plan`, without tables; the campaign's ``steps`` when fewer), the same
-        for every seed. None when the deck would be refused (the run job then reports why)."""
+        for every seed. None when the deck would be refused (:meth:`refusal` says why)."""
+        plan = self._plan_or_refusal(pid)
+        return plan if isinstance(plan, RunPlan) else None
+
+    def refusal(self, pid: str) -> str | None:
+        """Why point ``pid``'s deck would be refused at build (the line its run job would stop with), or None."""
+        plan = self._plan_or_refusal(pid)
+        return plan if isinstance(plan, str) else None
+
+    def _plan_or_refusal(self, pid: str) -> RunPlan | str:
         key = (pid, self.spec.get("steps"))
         if key not in _PLANS:
             _PLANS[key] = _run_plan(self.point(pid), self.spec.get("steps"), self.base_path.parent)
@@ -173,11 +182,12 @@ class RunPlan:
         return self.particles * self.steps
 
 
-#: (point id, campaign steps) -> plan: a point id hashes its scene, so a plan holds for every seed
-_PLANS: dict[tuple[str, int | None], RunPlan | None] = {}
+#: (point id, campaign steps) -> plan, or why its deck would be refused: a point id hashes its scene, so
+#: either holds for every seed
+_PLANS: dict[tuple[str, int | None], RunPlan | str] = {}
 
 
-def _run_plan(point: Point, steps: int | None, base_dir: Path) -> RunPlan | None:
+def _run_plan(point: Point, steps: int | None, base_dir: Path) -> RunPlan | str:
     from ..deck import time_step_plan
     from ..errors import UserError
     from ..scene import scene_from_dict
@@ -185,8 +195,8 @@ def _run_plan(point: Point, steps: int | None, base_dir: Path) -> RunPlan | None
     try:
         scene = scene_from_dict(point.run_scene(1), base_dir=base_dir)  # dt does not depend on the seed
         dt_s, n_steps = time_step_plan(scene)
-    except (UserError, ValueError, OSError):  # InputError is a ValueError
-        return None
+    except (UserError, ValueError, OSError) as exc:  # InputError is a ValueError
+        return " ".join(str(exc).split()) or type(exc).__name__
     return RunPlan(dt_s, min(n_steps, int(steps)) if steps else n_steps, int(scene.to_dict()["particles"]["count"]))
 
 

@@ -25,6 +25,18 @@ def _has_cathode(model) -> bool:
     return any(e.closes_cathode for e in model.effects)
 
 
+def _deeper_tables_or_stiffer(inner_needed: float) -> str:
+    """The remedy for a Hertz overlap deeper than the tables: raising ``table_inner_overlap`` only while the
+    value it needs is allowed (an overlap of 745 % is no table to offer)."""
+    from ..scene import SCHEMA
+
+    hi = SCHEMA["numerics"]["table_inner_overlap"].hi
+    assert hi is not None  # the schema bounds it
+    if _up(inner_needed) <= hi:
+        return f"stiffen the contact or raise table_inner_overlap to >= {_up(inner_needed):.2g} (more table points)"
+    return f"stiffen the contact (table_inner_overlap would need {_up(inner_needed):.2g}, above its maximum {hi:g})"
+
+
 def _up(x: float, digits: int = 2) -> float:
     """``x`` rounded up to ``digits`` significant digits: a bound a message suggests must itself pass."""
     if not x > 0:
@@ -138,8 +150,7 @@ class Contact(Effect):
                              f"{', DLVO attraction in the primary minimum' if loads.pair_reachable else ''}) is "
                              f"{100 * model.contact_overlap_frac:.3g} % of the contact distance, deeper than "
                              f"numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = {100 * inner / OVERLAP_MARGIN:.3g} %"
-                             f"; stiffen the contact or raise table_inner_overlap to "
-                             f">= {_up(OVERLAP_MARGIN * model.contact_overlap_frac):.2g} (more table points)")
+                             f"; {_deeper_tables_or_stiffer(OVERLAP_MARGIN * model.contact_overlap_frac)}")
         if model.wall_dlvo and OVERLAP_MARGIN * model.wall_overlap_frac > 2.0 * inner:
             need = num["contact_softening"] * (OVERLAP_MARGIN * model.wall_overlap_frac / (2.0 * inner)) ** 1.5
             raise InputError("numerics.contact_softening", num["contact_softening"],
@@ -147,8 +158,8 @@ class Contact(Effect):
                              f"{', sphere-plate DLVO attraction' if loads.wall_reachable else ''}) is "
                              f"{100 * model.wall_overlap_frac:.3g} % of the radius, deeper than the electrode tables "
                              f"reach (2 x numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = "
-                             f"{200 * inner / OVERLAP_MARGIN:.3g} %); stiffen the contact or raise table_inner_overlap "
-                             f"to >= {_up(OVERLAP_MARGIN * model.wall_overlap_frac / 2):.2g}")
+                             f"{200 * inner / OVERLAP_MARGIN:.3g} %); "
+                             f"{_deeper_tables_or_stiffer(OVERLAP_MARGIN * model.wall_overlap_frac / 2)}")
         bonded = loads.pair_reachable or loads.wall_reachable
         if model.overdamped and bonded:
             # clusters in the primary minimum: every contact carries the DLVO attraction held at h_min, so the
