@@ -215,9 +215,11 @@ def stale_key(spec: dict, folder: Path) -> str | None:
 
     A run's id hashes its spec, and a preset row's spec names the preset, not its values: when a
     preset's values or a schema default change, the old result would silently stand for the new
-    setting (the campaign table refuses such runs for the same reason, epd.campaign.table). Runs
-    without a run.json (refused at build) have nothing to compare. Not caught: a code change that
-    moves dt under an unchanged scene; the CSV header names the commit.
+    setting (the campaign table refuses such runs for the same reason, epd.campaign.table). A code
+    change that moves dt under an unchanged scene is caught too: the time step it ran (``dt_s``) is
+    compared with the one the scene takes now (:func:`epd.deck.time_step_plan`; not for the dt-factor
+    rows, whose explicit dt the study derives). Runs without a run.json (refused at build) have nothing
+    to compare.
     """
     from epd.campaign.table import scene_differences
     from epd.scene import scene_from_dict
@@ -225,13 +227,36 @@ def stale_key(spec: dict, folder: Path) -> str | None:
     meta = folder / "run" / "run.json"
     if not meta.exists():
         return None
-    recorded = json.loads(meta.read_text()).get("scene")
+    run = json.loads(meta.read_text())
+    recorded = run.get("scene")
     if recorded is None:
         return None
-    now = scene_from_dict(scene_dict(spec["state"], spec["size"], spec["change"], spec["seed"])).to_dict()
+    scene = scene_from_dict(scene_dict(spec["state"], spec["size"], spec["change"], spec["seed"]))
     derived = {"numerics.dt_s", "numerics.allow_unstable_dt"} if "dt_factor" in spec["change"] else set()
-    diff = [d for d in scene_differences(recorded, now) if d[0] not in derived]
-    return f"{diff[0][0]} was {diff[0][1]!r}, resolves to {diff[0][2]!r} now" if diff else None
+    diff = [d for d in scene_differences(recorded, scene.to_dict()) if d[0] not in derived]
+    if diff:
+        return f"{diff[0][0]} was {diff[0][1]!r}, resolves to {diff[0][2]!r} now"
+    if not derived and run.get("dt_s") is not None:
+        from epd.deck import time_step_plan
+
+        dt_now = time_step_plan(scene)[0]
+        if not math.isclose(float(run["dt_s"]), dt_now, rel_tol=1e-9):
+            return f"its time step was {float(run['dt_s']):.4g} s, the same scene takes {dt_now:.4g} s now"
+    return None
+
+
+def reanalyse(res: dict, folder: Path) -> dict:
+    """``res`` with outcomes from the analysis as it is now (an analysis fix needs no new run), recorded in
+    result.json with ``reanalysed`` (the commit); unchanged when the run failed or its dump is gone."""
+    dump = folder / "run" / "dump.lammpstrj"
+    if res.get("error") or not dump.exists():
+        return res
+    outcomes, err = analyse(dump)
+    if err:
+        raise SystemExit(f"accuracy_study: --reanalyse: {folder.name}: {err}")
+    res = {**res, "outcomes": outcomes, "reanalysed": C.git_commit()}
+    (folder / "result.json").write_text(json.dumps(res, default=float))
+    return res
 
 
 def run_in_child(spec: dict, runs: Path, report_only: bool = False) -> dict | None:
@@ -428,6 +453,8 @@ def main(argv=None):
     g.add_argument("--reduced", action="store_true", help="the <= 40 min version (default)")
     g.add_argument("--full", action="store_true")
     ap.add_argument("--report", action="store_true", help="only summarise the runs already done")
+    ap.add_argument("--reanalyse", action="store_true",
+                    help="analyse the recorded dumps of the selected runs again (after an analysis fix), then --report")
     ap.add_argument("-j", "--jobs", type=int, default=1, help="runs in parallel (one core each)")
     ap.add_argument("--states", nargs="+", default=list(STATES), choices=list(STATES))
     ap.add_argument("--settings", nargs="+", metavar="LABEL",
@@ -442,6 +469,16 @@ def main(argv=None):
     runs.mkdir(parents=True, exist_ok=True)
     todo = specs(size, TINY_STATES if size == "tiny" else args.states, args.settings)
     results = []
+    if args.reanalyse:
+        chosen = {run_id(s) for s in todo}
+        n = 0
+        for p in sorted(runs.glob("*/result.json")):
+            if p.parent.name in chosen:
+                r = run_in_child(json.loads(p.read_text())["spec"], runs, report_only=True)
+                if r is not None and reanalyse(r, p.parent) is not r:
+                    n += 1
+        print(f"accuracy_study: --reanalyse: {n} runs analysed again", flush=True)
+        args.report = True
     if args.report:
         for p in sorted(runs.glob("*/result.json")):
             r = run_in_child(json.loads(p.read_text())["spec"], runs, report_only=True)

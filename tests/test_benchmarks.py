@@ -134,6 +134,31 @@ def test_accuracy_study_moves_a_run_whose_scene_is_not_current_aside_and_runs_it
     assert {r["setting"] for r in read_csv(tmp_path / "study.csv")} == {"reference", "rng uniform"}
 
 
+def test_accuracy_study_catches_a_moved_time_step_and_reanalyses_recorded_dumps(tmp_path):
+    """A code change can move dt under an unchanged scene (an h_min past the barrier once made a contact look
+    bonded): a run whose recorded dt_s is not the one its scene takes now is moved aside like a stale scene.
+    An analysis fix needs no new run: --reanalyse replaces the outcomes from the recorded dump."""
+    cmd = [sys.executable, str(BENCH / "accuracy_study.py"), "--tiny", "--out", str(tmp_path)]
+    assert subprocess.run(cmd, capture_output=True, text=True, timeout=600).returncode == 0
+    ref, noise = sorted((tmp_path / "runs").glob("*/result.json"), key=lambda p: "noise" in p.parent.name)
+    good = json.loads(ref.read_text())["outcomes"]
+    rec = json.loads(ref.read_text())
+    ref.write_text(json.dumps({**rec, "outcomes": {**good, "state": "coagulated", "packing_density": 0.0}}))
+    out = subprocess.run(cmd + ["--reanalyse"], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert "--reanalyse: 2 runs analysed again" in out.stdout
+    again = json.loads(ref.read_text())
+    assert again["outcomes"] == good and again["reanalysed"]
+
+    meta = noise.parent / "run" / "run.json"
+    run = json.loads(meta.read_text())
+    meta.write_text(json.dumps({**run, "dt_s": 0.5 * run["dt_s"]}))
+    out = subprocess.run(cmd + ["--report"], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert f"{noise.parent.name}: its time step was {0.5 * run['dt_s']:.4g} s, the same scene takes " in out.stdout
+    assert {r["setting"] for r in read_csv(tmp_path / "study.csv")} == {"reference"}
+
+
 def test_every_knob_of_the_accuracy_study_makes_a_valid_scene():
     """A knob names scene keys; one whose key the schema dropped (an old edl_cutoff_debye) would only fail when its
     runs start, hours into a full study."""

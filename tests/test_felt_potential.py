@@ -143,3 +143,16 @@ def test_shipped_scene_felt_landscape_matches_analytic(name):
                 assert rep[key] == pytest.approx(ana.to_dict()[key], abs=0.1), (name, ti, tj, key)
         assert rep["energy_at_h_min_kT"] == pytest.approx(ana.energy_at_h_min_kT, abs=0.1)
     assert max(worst_kT) <= 0.1  # wherever 0.1 < |V| < 100 kT: 0.1 kT, the issue's figure
+
+
+def test_felt_landscape_with_h_min_beyond_the_barrier_peak_is_flocculated_and_matches_the_analytic_one():
+    """h_min = 4 nm past the barrier peak (3.69 nm at 1/kappa 7.5 nm): the held force is repulsive to contact.
+    The felt landscape (uncut) puts the barrier at contact and keeps the secondary well, as epd.physics.dlvo."""
+    s = ParticleState(A, 0.035, 1 / 7.5e-9)
+    land = felt_landscape(pair_potential(EFFECTS, s, s, Medium(ZRO2_HAMAKER, 78.5, 298.0, 4e-9), None), KT)
+    ref = dlvo.dlvo_landscape(A, A, 0.035, 0.035, 1 / 7.5e-9, eps_r=78.5, h_min=4e-9)
+    assert land.regime == ref.regime == "flocculated"
+    assert land.barrier_h_m == 0.0 and land.barrier_kT == pytest.approx(ref.barrier_kT, rel=1e-6)
+    assert land.effective_barrier and not land.deepest_at_contact
+    assert land.secondary_minimum_h_m == pytest.approx(ref.secondary_minimum_h_m, rel=1e-6)
+    assert land.deepest_well_kT == pytest.approx(ref.secondary_minimum_kT, rel=1e-6)

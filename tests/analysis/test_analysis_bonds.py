@@ -100,3 +100,20 @@ def test_the_classifier_uses_the_runs_cutoff_and_says_which_potential():
 
 def e_ideal_at(h, it):
     return float(dlvo_energy(h, A, A, 0.035, 0.035, 1e8, it.hamaker_J, it.eps_r, it.h_min_m))
+
+
+def test_pairs_in_the_secondary_well_are_secondary_when_h_min_is_beyond_the_barrier_peak():
+    """1/kappa 7.5 nm, h_min 4 nm (past the barrier peak at 3.69 nm): no primary minimum is reachable, the held
+    force is repulsive to contact. A pair in the secondary well (40 nm) is secondary; before, with no barrier
+    found, it counted as primary (bound within 0.25 a), and the study's flocculated deposits read "coagulated"."""
+    gaps = np.array([0.0, 40e-9, 60e-9])
+    pos = []
+    for k, h in enumerate(gaps):
+        y = 10 * A + 4 * A * k
+        pos += [(5 * A, y), (5 * A + 2 * A + h, y)]
+    inter = Interaction(zeta_V=0.035, kappa_per_m=1 / 7.5e-9, h_min_m=4e-9, source="test")
+    f = Frame.from_arrays(np.array(pos), A, [0, 0], [40 * A, 10 * A + 4 * A * len(gaps) + 10 * A],
+                          interaction=inter, columns={})
+    got = _kinds(f)
+    kinds = [got.get(k, (NONE, None, None))[0] for k in range(len(gaps))]
+    assert kinds == [NONE, SECONDARY, SECONDARY], kinds  # contact: +195 kT, not bound

@@ -156,3 +156,22 @@ def test_sphere_plate_total_is_held_below_h_min_and_consistent():
     num = -(dlvo.dlvo_energy_sphere_plate(h + step, *args) - dlvo.dlvo_energy_sphere_plate(h - step, *args)) / (2 * step)
     ana = dlvo.dlvo_force_sphere_plate(h, *args)
     assert np.max(np.abs(num - ana) / np.maximum(np.abs(ana), 1e-6 * np.abs(ana).max())) < 1e-4
+
+
+def test_an_h_min_beyond_the_barrier_peak_leaves_a_repulsive_contact_and_the_secondary_well():
+    """The flocculated pair of the study (1/kappa 7.5 nm: barrier peak at 3.69 nm). With h_min = 4 nm the force
+    held below h_min is repulsive, so the energy climbs all the way to contact: the barrier is there, at
+    V(h_min) + F(h_min) h_min, no primary minimum is reachable, and the secondary well (40.7 nm, -6.8 kT)
+    is the one at h_min = 2 nm: flocculated, not coagulated (which an h_min-blind search for maxima said)."""
+    kappa = 1 / 7.5e-9
+    at2 = dlvo.dlvo_landscape(A, A, PSI, PSI, kappa, h_min=2e-9)
+    at4 = dlvo.dlvo_landscape(A, A, PSI, PSI, kappa, h_min=4e-9)
+    assert at2.regime == "flocculated" and at2.barrier_h_m == pytest.approx(3.69e-9, abs=0.01e-9)
+    assert 4e-9 > at2.barrier_h_m
+    held = (dlvo.dlvo_energy(4e-9, A, A, PSI, PSI, kappa, h_min=4e-9)
+            + dlvo.dlvo_force(4e-9, A, A, PSI, PSI, kappa, h_min=4e-9) * 4e-9) / KT
+    assert at4.barrier_h_m == 0.0 and at4.barrier_kT == pytest.approx(held, rel=1e-12)
+    assert at4.barrier_kT > at4.energy_at_h_min_kT > 100.0
+    assert at4.secondary_minimum_h_m == pytest.approx(at2.secondary_minimum_h_m, rel=1e-9)
+    assert at4.secondary_minimum_kT == pytest.approx(at2.secondary_minimum_kT, rel=1e-9)
+    assert at4.regime == "flocculated"

@@ -248,10 +248,11 @@ def felt_landscape(pot: Potential, kT: float, h_max_m: float | None = None, n: i
     maxima = [refine(i) for i in np.nonzero((sign[:-1] < 0) & (sign[1:] > 0))[0]]
     minima = [refine(i) for i in np.nonzero((sign[:-1] > 0) & (sign[1:] < 0))[0]]
     barrier = barrier_h = None
-    if maxima:
-        vals = [e_kt(x) for x in maxima]
-        k = int(np.argmax(vals))
-        barrier_h, barrier = maxima[k], vals[k]
+    peaks = [(e_kt(x), x) for x in maxima]
+    if f[0] > 0:  # repulsive at h_min (an h_min beyond the barrier's peak): held so to contact, where V peaks
+        peaks.append((e_kt(0.0), 0.0))
+    if peaks:
+        barrier, barrier_h = max(peaks)
     sec = sec_h = None
     beyond = [x for x in minima if barrier_h is not None and x > barrier_h]
     if beyond:

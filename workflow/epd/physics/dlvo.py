@@ -248,7 +248,10 @@ def dlvo_landscape(a1, a2, psi1_V, psi2_V, kappa_per_m, hamaker_J=ZRO2_HAMAKER, 
     """Barrier and secondary minimum of the sphere-sphere DLVO energy (scalar inputs).
 
     Extrema are located as sign changes of the analytic force on a log-spaced grid from
-    h_min to h_max (default: max(60/kappa, 2 um)) and refined with Brent's method.
+    h_min to h_max (default: max(60/kappa, 2 um)) and refined with Brent's method. When the force
+    is repulsive at h_min (an h_min beyond the barrier's peak), the held repulsion continues to contact:
+    the energy is highest there, so the barrier is at h = 0 (its height V(h_min) + F(h_min) h_min) and
+    no primary minimum is reachable; the secondary well is unchanged.
     """
     from scipy.optimize import brentq
 
@@ -268,10 +271,11 @@ def dlvo_landscape(a1, a2, psi1_V, psi2_V, kappa_per_m, hamaker_J=ZRO2_HAMAKER, 
     maxima = [refine(i) for i in np.nonzero((sign[:-1] < 0) & (sign[1:] > 0))[0]]
     minima = [refine(i) for i in np.nonzero((sign[:-1] > 0) & (sign[1:] < 0))[0]]
     barrier_h = barrier = None
-    if maxima:
-        vals = [float(dlvo_energy(x, *args)) / kT for x in maxima]
-        k = int(np.argmax(vals))
-        barrier_h, barrier = maxima[k], vals[k]
+    peaks = [(float(dlvo_energy(x, *args)) / kT, x) for x in maxima]
+    if f[0] > 0:  # repulsive at h_min: held so down to contact, where the energy peaks
+        peaks.append((float(dlvo_energy(0.0, *args)) / kT, 0.0))
+    if peaks:
+        barrier, barrier_h = max(peaks)
     sec_h = sec = None
     beyond = [x for x in minima if barrier_h is None or x > barrier_h]
     if beyond and barrier_h is not None:
