@@ -392,6 +392,81 @@ def summarise(results: list[dict]) -> list[dict]:
     return rows
 
 
+#: the paired table's outcomes: (key, header, format of a value, scale)
+PAIRED_OUTCOMES = {"packing_density": ("packing", "{:+.3f}", 1.0), "psi6": ("psi6", "{:+.3f}", 1.0),
+                   "deposit_count": ("deposit count", "{:+.1f}", 1.0), "f_primary": ("f_primary", "{:+.3f}", 1.0),
+                   "t_c_s": ("t_c", "{:+.2f} ms", 1e3)}
+
+
+def _failure(errors: list[str]) -> str:
+    """Why runs failed, in a table cell: the LAMMPS stop or the refusal's first clause."""
+    if all("Pair distance" in e for e in errors):
+        return "`Pair distance < table inner cutoff`"
+    e = errors[0]
+    return "refused at build: `" + e.split("InputError: ")[-1].split(";")[0] + "`" if "InputError" in e else f"`{e[:60]}`"
+
+
+def paired_table(results: list[dict]) -> str:
+    """The README's table: each setting's runs paired with the reference run of the same seed (same placement
+    and, unless the knob changes it, noise). A cell is the mean difference over the pairs, then in brackets
+    that difference in seed spreads of the reference (its standard deviation over seeds) and the paired t
+    (mean / standard error of the differences; "identical runs" when every pair is equal). Per state the
+    outcomes every reference run defines and some run makes nonzero; dt is the runs' time step, CPU their own
+    over the reference's."""
+    by: dict[tuple, dict[int, dict]] = {}
+    for r in results:
+        sp = r["spec"]
+        by.setdefault((sp["state"], sp["knob"], sp["label"]), {})[sp["seed"]] = r
+    order = [k[0] for k in KNOBS]
+    lines: list[str] = []
+    header_keys = None
+    for state in STATES:
+        ref = by.get((state, "reference", "reference"), {})
+        ref_ok = {s: r for s, r in ref.items() if r.get("outcomes")}
+        if not ref_ok:
+            continue
+        mine = [r for k, rr in by.items() if k[0] == state for r in rr.values() if r.get("outcomes")]
+        keys = [k for k in PAIRED_OUTCOMES if all(r["outcomes"].get(k) is not None for r in ref_ok.values())
+                and any(r["outcomes"].get(k) for r in mine)]  # an outcome zero in every run says nothing
+        if keys != header_keys:  # one table per set of outcomes (no deposit band forms in a coagulated run)
+            lines += ([""] if lines else []) + [
+                "| " + " | ".join(["state", "knob", "setting", "runs ok", "state = ref"]
+                                  + [f"{PAIRED_OUTCOMES[k][0]}: mean difference (spreads; paired t)" for k in keys]
+                                  + ["dt (s)", "CPU (x ref)"]) + " |", "|" + "---|" * (7 + len(keys))]
+            header_keys = keys
+        settings = sorted((k for k in by if k[0] == state and k[1] != "reference"),
+                          key=lambda k: (order.index(k[1]) if k[1] in order else len(order), k[2]))
+        for key in [(state, "reference", "reference")] + settings:
+            runs = by[key]
+            seeds = sorted(set(runs) & set(ref_ok))
+            ok = [s for s in seeds if runs[s].get("outcomes") and not runs[s].get("error")]
+            errors = [runs[s]["error"] for s in seeds if runs[s].get("error")]
+            cells = [f"{len(ok)}/{len(seeds)}" + (f" ({len(errors)} {_failure(errors)})" if errors else ""),
+                     f"{sum(runs[s]['outcomes']['state'] == ref_ok[s]['outcomes']['state'] for s in ok)}/{len(ok)}"]
+            for k in keys:
+                _, fmt, scale = PAIRED_OUTCOMES[k]
+                ref_vals = [ref_ok[s]["outcomes"][k] for s in ref_ok]
+                spread = _std(ref_vals)
+                if key[1] == "reference":
+                    m = _mean(ref_vals)
+                    cells.append(fmt.replace("+", "").format(scale * m)
+                                 + ("" if spread is None else " ± " + fmt.replace("+", "").format(scale * spread)))
+                    continue
+                d = [runs[s]["outcomes"][k] - ref_ok[s]["outcomes"][k] for s in ok if runs[s]["outcomes"].get(k) is not None]
+                if len(d) < 2:
+                    cells.append("-")
+                    continue
+                m, sd = _mean(d), _std(d)
+                t = "identical runs" if sd == 0 and m == 0 else "inf" if not sd else f"{m / (sd / math.sqrt(len(d))):+.1f}"
+                rel = f"{m / spread:+.1f}" if spread else "-"
+                cells.append(f"{fmt.format(scale * m)} ({rel}; {t})")
+            dts = sorted({f"{runs[s]['dt_s']:.2g}" for s in seeds if runs[s].get("dt_s")})
+            cpu = sum(runs[s].get("cpu_s", 0) for s in ok) / sum(ref_ok[s].get("cpu_s", 0) for s in ok) if ok else None
+            cells += [", ".join(dts) or "-", "-" if not cpu else f"{cpu:.2f}"]
+            lines.append(f"| {key[0]} | {key[1]} | {key[2]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def report(out: Path, results: list[dict]) -> list[dict]:
     rows = summarise(results)
     cols = ["state", "knob", "setting", "runs", "failed", "states", "state_agreement", "cpu_s_per_sim_s",
@@ -426,6 +501,7 @@ def report(out: Path, results: list[dict]) -> list[dict]:
                      f"{cell(r, 'f_secondary')} | {cell(r, 't_c_s')} | {r.get('worst_err_over_spread', 0):.2f} | "
                      f"{cost} |")
     (out / "README_table.md").write_text("\n".join(lines) + "\n")
+    (out / "README_table_paired.md").write_text(paired_table(results))
     # Pareto plot: cost vs worst error / spread, one colour per state
     fig, ax, path = C.figure(out, "pareto")
     for state, mk in zip(STATES, "osD", strict=True):

@@ -68,6 +68,9 @@ def test_accuracy_study_tiny(tmp_path):
         assert float(r["cpu_s_per_sim_s"]) > 0
     assert (tmp_path / "pareto.png").stat().st_size > 1000
     assert "| stable | noise | rng uniform | 1/1 |" in (tmp_path / "README_table.md").read_text()
+    paired = (tmp_path / "README_table_paired.md").read_text()  # no outcome is defined after 2 ms: no column
+    assert paired.startswith("| state | knob | setting | runs ok | state = ref | dt (s) | CPU (x ref) |\n")
+    assert "| stable | noise | rng uniform | 1/1 | 1/1 | " in paired
 
 
 def test_accuracy_study_runs_the_settings_asked_for(tmp_path):
@@ -173,3 +176,30 @@ def test_every_knob_of_the_accuracy_study_makes_a_valid_scene():
                 assert scene["numerics"][key] == value, (state, label, key)
             if "preset" in change:
                 assert scene["numerics"]["preset"] == change["preset"], (state, label)
+
+
+def test_the_paired_table_gives_mean_differences_in_spreads_and_the_paired_t():
+    """Two seeds by hand: reference packing 0.60, 0.70 (spread 0.0707), a setting 0.62, 0.71: differences 0.02,
+    0.01, mean 0.015 = 0.2 spreads, paired t = 0.015 / (0.00707 / sqrt 2) = 3.0. A setting whose runs stopped
+    says why; an outcome zero in every run (f_primary here) gets no column."""
+    import accuracy_study as A
+
+    def run(label, seed, packing, error=None, knob="noise"):
+        o = None if error else {"state": "flocculated", "packing_density": packing, "psi6": 0.5, "deposit_count": 100,
+                                "f_primary": 0.0, "f_secondary": 0.9, "t_c_s": None}
+        return {"spec": {"state": "flocculated", "knob": knob, "label": label, "seed": seed}, "outcomes": o,
+                "error": error, "dt_s": 1.4e-7, "cpu_s": 10.0 if label == "reference" else 5.0}
+
+    results = [run("reference", 1, 0.60, knob="reference"), run("reference", 2, 0.70, knob="reference"),
+               run("rng uniform", 1, 0.62), run("rng uniform", 2, 0.71),
+               run("2 x the dt limit", 1, None, "LAMMPS: Pair distance < table inner cutoff", knob="dt"),
+               run("2 x the dt limit", 2, None, "LAMMPS: Pair distance < table inner cutoff", knob="dt")]
+    lines = A.paired_table(results).splitlines()
+    assert "f_primary" not in lines[0] and lines[0].count("paired t") == 3
+    ref, = [ln for ln in lines if "| reference |" in ln]
+    assert "| 0.650 ± 0.071 | 0.500 ± 0.000 | 100.0 ± 0.0 | 1.4e-07 | 1.00 |" in ref
+    rng, = [ln for ln in lines if "rng uniform" in ln]
+    assert "| 2/2 | 2/2 | +0.015 (+0.2; +3.0) | +0.000 (-; identical runs) |" in rng and rng.endswith("| 0.50 |")
+    stopped, = [ln for ln in lines if "2 x the dt limit" in ln]
+    assert "| 0/2 (2 `Pair distance < table inner cutoff`) | 0/0 | - | - | - |" in stopped
+    assert lines.index(stopped) < lines.index(rng)  # in the order of KNOBS: dt before noise
