@@ -119,8 +119,10 @@ def analyse(dump: Path) -> tuple[dict | None, str | None]:
         return None, "analysis failed: " + (out.stderr.strip().splitlines() or ["?"])[-1][:300]
     j = json.loads(out.stdout)
     fin = j["final"]
-    return {"state": fin.get("state"), "t_c_s": j.get("t_c_s"),
-            **{k: fin.get(k) for k in OUTCOMES if k != "t_c_s"}}, None
+    # the state a campaign table reports: the suspension's ahead of the deposit, else the deposit's (a stable
+    # scene's zone holds too few particles to classify); the zone's own is kept beside it
+    return {"state": fin.get("state_resolved", fin.get("state")), "zone_state": fin.get("state"),
+            "t_c_s": j.get("t_c_s"), **{k: fin.get(k) for k in OUTCOMES if k != "t_c_s"}}, None
 
 
 # -- one run ----------------------------------------------------------------------------------
