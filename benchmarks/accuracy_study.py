@@ -78,6 +78,8 @@ KNOBS = [
     # the coarser well lets the contact limit bind: how far may dt_safety scale it there
     ("well_resolution", "0.2/kappa, dt_safety 1.4", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.4}}),
     ("well_resolution", "0.2/kappa, dt_safety 1.8", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.8}}),
+    # 1.38x the contact limit stopped 2 of 20 flocculated runs with the coarse well: is 1.2x a safe cap?
+    ("well_resolution", "0.2/kappa, dt_safety 1.2", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.2}}),
     ("h_min", "4 nm", {"numerics": {"h_min_nm": 4.0}}),
     ("h_min", "1 nm", {"numerics": {"h_min_nm": 1.0}}),
     ("cutoff", "cutoff_tolerance_kT 0.5", {"numerics": {"cutoff_tolerance_kT": 0.5}}),  # 10x the default
@@ -100,6 +102,8 @@ KNOBS = [
     # candidates for both presets with the coarse well, which the Fig. 3 triplet needs for its 10-minute goal
     # (fast must stay at least as coarse as balanced in every knob)
     ("preset", "balanced, well 0.2/kappa", {"preset": "balanced", "numerics": {"well_resolution_debye": 0.2}}),
+    ("preset", "balanced, well 0.2/kappa, dt_safety 1.2",
+     {"preset": "balanced", "numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.2}}),
     ("preset", "fast, well 0.2/kappa", {"preset": "fast", "numerics": {"well_resolution_debye": 0.2}}),
 ]
 #: the reduced study's knobs, in the order they run (the most informative first: a partial study is usable)
