@@ -19,8 +19,8 @@ no preset scales). Single knobs:
 - ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
   the well-resolution limit cost the flocculated deposit at most 1.6 spreads; 2x the contact limit lost one
   stable run of four ("Pair distance < table inner cutoff"), 1.8x none, and 1.8x the contact limit stopped all four
-  flocculated runs (with the well at 0.2/kappa, where it binds), 1.38x (1.4 rounded down) 1 of 8 there and none
-  of 8 stable ones: so the unbonded contact limit takes at most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``)
+  flocculated runs (with the well at 0.2/kappa, where it binds), 1.38x (1.4 rounded down) 2 of 20 there and none
+  of 24 stable ones: so the unbonded contact limit takes at most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``)
   and fast's 1.8 applies in full to the other limits. Hard
   limits (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x: 1.4x the
   cluster contact limit stopped 4 of 4 coagulated runs (2x: 4 of 4), while every other knob there was free.
@@ -32,7 +32,14 @@ no preset scales). Single knobs:
 - The candidate "fast with table tolerance 1e-3 and the well at 0.2/kappa" (study row ``fast, tolerance 1e-3,
   well 0.2/kappa``) was closer to the reference (flocculated packing -0.011, psi6 +0.043) at 0.14x its CPU, but
   stopped 1 of 4 flocculated runs at 1.38x the contact limit, so it is not a preset: a preset must not stop.
+- Both presets with the coarse well (study rows ``balanced, well 0.2/kappa`` and ``fast, well 0.2/kappa``, which
+  the Fig. 3 triplet's 10-minute goal would need): both take 1.38x the contact limit on the flocculated scene;
+  balanced's stopped 1 of 4 runs and biased the other 3 by 4 spreads in packing. Over all rows 1.38x the
+  contact limit with the coarse well stopped 2 of 20 flocculated runs (none of 24 stable ones), so the well
+  stays at the schema's 0.1/kappa in every preset.
 - ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
+- Coagulated: every numerics knob was free (state 4/4, within 1 spread); only dt at 1x the hard limit saves
+  much (0.45x), and no preset may go beyond it.
 """
 
 from __future__ import annotations

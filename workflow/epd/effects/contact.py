@@ -16,8 +16,10 @@ OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under
 #: limit assumes one load per contact; in a deposit under a strong field the lower contacts carry the drift of the
 #: particles above and are stiffer. Measured (benchmarks/accuracy_study.py --full, 300 particles at 10x the paper's
 #: current, 4 seeds each): 1.8x stopped 4 of 4 flocculated runs, 2x 1 of 4 stable ones ("Pair distance < table inner
-#: cutoff"); at 1.38x (what 1.4 gives after rounding dt down) 15 of 16 ran, and the one that stopped was flocculated,
-#: with the well at 0.2/kappa, after 0.26 s. The margin is thin there: a run that stops says so with the step to use.
+#: cutoff"); at 1.38x (what 1.4 gives after rounding dt down) none of 24 stable runs stopped and 2 of 20 flocculated
+#: ones with the well at 0.2/kappa (where the contact limit binds) did. The margin is thin there: a run that stops
+#: says so with the step to use; a lower cap would move the stable points of the report (9 decks), so it waits for
+#: the rows at 1.2x.
 SOFT_CONTACT_SAFETY_MAX = 1.4
 
 
@@ -171,7 +173,7 @@ class Contact(Effect):
         elif model.overdamped:
             name, lim = "overdamped contact gamma/k_Hertz", float(contact.overdamped_dt_limit(gmin, k_c))
             model.dt_limit_caps[name] = (SOFT_CONTACT_SAFETY_MAX, "beyond it contacts in a deposit under a strong field "
-                                         "blew up in the accuracy study (1.8x: 4 of 4 flocculated runs stopped; 1.4x: 15 of 16 ran)")
+                                         "blew up in the accuracy study (1.8x: 4 of 4 flocculated runs stopped; 1.4x: 42 of 44 ran)")
         else:
             # velocity Verlet with the drag in post_force: half its stability edge for the stiffest mode, the
             # close-packed cluster's where contacts are bonded (a bonded pair at 1.1x its edge rattles out of
