@@ -37,6 +37,10 @@ no preset scales). Single knobs:
   balanced's stopped 1 of 4 runs and biased the other 3 by 4 spreads in packing. Over all rows 1.38x the
   contact limit with the coarse well stopped 2 of 20 flocculated runs (none of 24 stable ones), so the well
   stays at the schema's 0.1/kappa in every preset.
+- Balanced with the coarse well at ``dt_safety`` 1.2 (row ``balanced, well 0.2/kappa, dt_safety 1.2``) ran 8 of 8
+  and came within one spread of the reference on every flocculated outcome at 0.20x the CPU (balanced: 0.31x,
+  psi6 -0.20), the stable one within 1.4 spreads, the coagulated deck unchanged: the candidate for balanced,
+  not adopted yet because the report's Fig. 3 runs use balanced and would have to be run again.
 - ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
 - Coagulated: every numerics knob was free (state 4/4, within 1 spread); only dt at 1x the hard limit saves
   much (0.45x), and no preset may go beyond it.

@@ -18,8 +18,8 @@ OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under
 #: current, 4 seeds each): 1.8x stopped 4 of 4 flocculated runs, 2x 1 of 4 stable ones ("Pair distance < table inner
 #: cutoff"); at 1.38x (what 1.4 gives after rounding dt down) none of 24 stable runs stopped and 2 of 20 flocculated
 #: ones with the well at 0.2/kappa (where the contact limit binds) did. The margin is thin there: a run that stops
-#: says so with the step to use; a lower cap would move the stable points of the report (9 decks), so it waits for
-#: the rows at 1.2x.
+#: says so with the step to use. At 1.2x none of 20 stopped (12 flocculated with the coarse well); a 1.2 cap would
+#: move the stable and closure points of the report (9 decks), so it waits for a run of the report.
 SOFT_CONTACT_SAFETY_MAX = 1.4
 
 
