@@ -123,8 +123,8 @@ def analyse(dump: Path) -> tuple[dict | None, str | None]:
         return None, "analysis failed: " + (out.stderr.strip().splitlines() or ["?"])[-1][:300]
     j = json.loads(out.stdout)
     fin = j["final"]
-    # the state a campaign table reports: the suspension's ahead of the deposit, else the deposit's (a stable
-    # scene's zone holds too few particles to classify); the zone's own is kept beside it
+    # the state a campaign table reports: the suspension's ahead of the deposit, else (a zone too small to
+    # classify) the deposit's; the zone's own is kept beside it
     return {"state": fin.get("state_resolved", fin.get("state")), "zone_state": fin.get("state"),
             "t_c_s": j.get("t_c_s"), **{k: fin.get(k) for k in OUTCOMES if k != "t_c_s"}}, None
 
@@ -398,7 +398,7 @@ def summarise(results: list[dict]) -> list[dict]:
     return rows
 
 
-#: the paired table's outcomes: (key, header, format of a value, scale)
+#: the paired table's outcomes: key -> (header, format of a value, scale to the shown unit)
 PAIRED_OUTCOMES = {"packing_density": ("packing", "{:+.3f}", 1.0), "psi6": ("psi6", "{:+.3f}", 1.0),
                    "deposit_count": ("deposit count", "{:+.1f}", 1.0), "f_primary": ("f_primary", "{:+.3f}", 1.0),
                    "t_c_s": ("t_c", "{:+.2f} ms", 1e3)}

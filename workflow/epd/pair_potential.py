@@ -231,34 +231,16 @@ class FeltLandscape:
 
 def felt_landscape(pot: Potential, kT: float, h_max_m: float | None = None, n: int = 4000) -> FeltLandscape:
     """Landscape of ``pot`` (scalar states). Extrema: sign changes of the force on a log grid, refined by Brent."""
-    from scipy.optimize import brentq
+    from .physics.dlvo import landscape_extrema
 
     hmin = pot.h_min_m
     h_end = pot.h_cut_m if pot.h_cut_m is not None else (h_max_m or 2e-6)
     h = np.geomspace(hmin, h_end, n)[:-1] if pot.h_cut_m is not None else np.geomspace(hmin, h_end, n)
-    f = pot.force(h)
-
-    def refine(i):
-        return brentq(lambda x: float(pot.force(np.array([x]))[0]), h[i], h[i + 1], xtol=1e-16, rtol=1e-12)
 
     def e_kt(x):
         return float(pot.energy(np.array([x]))[0]) / kT
 
-    sign = np.sign(f)
-    maxima = [refine(i) for i in np.nonzero((sign[:-1] < 0) & (sign[1:] > 0))[0]]
-    minima = [refine(i) for i in np.nonzero((sign[:-1] > 0) & (sign[1:] < 0))[0]]
-    barrier = barrier_h = None
-    peaks = [(e_kt(x), x) for x in maxima]
-    if f[0] > 0:  # repulsive at h_min (an h_min beyond the barrier's peak): held so to contact, where V peaks
-        peaks.append((e_kt(0.0), 0.0))
-    if peaks:
-        barrier, barrier_h = max(peaks)
-    sec = sec_h = None
-    beyond = [x for x in minima if barrier_h is not None and x > barrier_h]
-    if beyond:
-        vals = [e_kt(x) for x in beyond]
-        k = int(np.argmin(vals))
-        sec_h, sec = beyond[k], vals[k]
+    barrier, barrier_h, sec, sec_h, minima = landscape_extrema(pot.force, lambda x: pot.energy(x) / kT, h)
     e_hmin, e_contact = e_kt(hmin), e_kt(0.0)
     wells = [(e_kt(x), x) for x in minima]
     if float(pot.force(np.array([hmin]))[0]) < 0:  # attractive at h_min: the energy keeps falling to contact

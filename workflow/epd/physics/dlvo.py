@@ -243,6 +243,39 @@ class Landscape:
         return asdict(self)
 
 
+def landscape_extrema(force, energy_kT, h):
+    """(barrier_kT, barrier_h_m, secondary_kT, secondary_h_m, minima_h_m) of a pair energy: the first four None
+    where none exists, the last every minimum of V on the grid (m).
+
+    ``force`` (N, F = -dV/dh) and ``energy_kT`` are vectorised callables of h (m); ``h`` is an increasing grid
+    from h_min. Maxima of V are where F turns from attractive to repulsive, minima the other way, refined with
+    Brent's method. A force repulsive at h_min (an h_min past the barrier's peak) is held so down to contact,
+    where V is highest: the barrier is then at h = 0. The secondary minimum is the deepest one beyond the barrier.
+    """
+    from scipy.optimize import brentq
+
+    f = np.asarray(force(h), dtype=float)
+
+    def at(fn, x):
+        return float(np.asarray(fn(np.array([x])), dtype=float)[0])
+
+    def refine(i):
+        return brentq(lambda x: at(force, x), h[i], h[i + 1], xtol=1e-16, rtol=1e-12)
+
+    sign = np.sign(f)
+    maxima = [refine(i) for i in np.nonzero((sign[:-1] < 0) & (sign[1:] > 0))[0]]
+    minima = [refine(i) for i in np.nonzero((sign[:-1] > 0) & (sign[1:] < 0))[0]]
+    peaks = [(at(energy_kT, x), x) for x in maxima]
+    if f[0] > 0:
+        peaks.append((at(energy_kT, 0.0), 0.0))
+    if not peaks:
+        return None, None, None, None, minima
+    barrier, barrier_h = max(peaks)
+    wells = [(at(energy_kT, x), x) for x in minima if x > barrier_h]
+    sec, sec_h = min(wells) if wells else (None, None)
+    return barrier, barrier_h, sec, sec_h, minima
+
+
 def dlvo_landscape(a1, a2, psi1_V, psi2_V, kappa_per_m, hamaker_J=ZRO2_HAMAKER, eps_r=WATER_EPS_R,
                    temperature_K=TEMPERATURE, h_min=H_MIN_DEFAULT, h_max=None):
     """Barrier and secondary minimum of the sphere-sphere DLVO energy (scalar inputs).
@@ -253,39 +286,17 @@ def dlvo_landscape(a1, a2, psi1_V, psi2_V, kappa_per_m, hamaker_J=ZRO2_HAMAKER, 
     the energy is highest there, so the barrier is at h = 0 (its height V(h_min) + F(h_min) h_min) and
     no primary minimum is reachable; the secondary well is unchanged.
     """
-    from scipy.optimize import brentq
-
     kT = K_B * temperature_K
     args = (a1, a2, psi1_V, psi2_V, kappa_per_m, hamaker_J, eps_r, h_min)
     if h_max is None:
         h_max = max(60.0 / kappa_per_m, 2e-6)
     h = np.geomspace(h_min, h_max, 4000)
-    f = dlvo_force(h, *args)
-    e = dlvo_energy(h, *args)
-
-    def refine(i):
-        return brentq(lambda x: float(dlvo_force(x, *args)), h[i], h[i + 1], xtol=1e-16, rtol=1e-12)
-
-    sign = np.sign(f)
-    # maximum of V: F = -dV/dh goes from - (attractive) below to + above; minimum: + to -
-    maxima = [refine(i) for i in np.nonzero((sign[:-1] < 0) & (sign[1:] > 0))[0]]
-    minima = [refine(i) for i in np.nonzero((sign[:-1] > 0) & (sign[1:] < 0))[0]]
-    barrier_h = barrier = None
-    peaks = [(float(dlvo_energy(x, *args)) / kT, x) for x in maxima]
-    if f[0] > 0:  # repulsive at h_min: held so down to contact, where the energy peaks
-        peaks.append((float(dlvo_energy(0.0, *args)) / kT, 0.0))
-    if peaks:
-        barrier, barrier_h = max(peaks)
-    sec_h = sec = None
-    beyond = [x for x in minima if barrier_h is None or x > barrier_h]
-    if beyond and barrier_h is not None:
-        vals = [float(dlvo_energy(x, *args)) / kT for x in beyond]
-        k = int(np.argmin(vals))
-        sec_h, sec = beyond[k], vals[k]
+    barrier, barrier_h, sec, sec_h, _ = landscape_extrema(lambda x: dlvo_force(x, *args),
+                                                          lambda x: dlvo_energy(x, *args) / kT, h)
     if barrier is None or barrier < Landscape.BARRIER_MIN_KT:
         regime = "coagulated"
     elif sec is not None and sec <= -Landscape.SECONDARY_MIN_KT:
         regime = "flocculated"
     else:
         regime = "stable"
-    return Landscape(barrier, barrier_h, sec, sec_h, float(e[0]) / kT, regime)
+    return Landscape(barrier, barrier_h, sec, sec_h, float(dlvo_energy(h_min, *args)) / kT, regime)
