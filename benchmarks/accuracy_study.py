@@ -269,6 +269,25 @@ def reanalyse(res: dict, folder: Path) -> dict:
     return res
 
 
+def record(results: list[dict], runs: Path, dest: Path) -> None:
+    """Copy the reported runs' result.json and run/run.json (without its table report, most of its size) to
+    ``dest``: what ``--report`` and the stale-run guard read, a few kB a run. An existing record of a run is
+    replaced only by the same run (same folder name: the id hashes the spec)."""
+    n = 0
+    for res in results:
+        folder = runs / run_id(res["spec"])
+        to = dest / folder.name
+        (to / "run").mkdir(parents=True, exist_ok=True)
+        (to / "result.json").write_text(json.dumps(res, default=float) + "\n")
+        meta = folder / "run" / "run.json"
+        if meta.exists():
+            run = json.loads(meta.read_text())
+            run.pop("table_report", None)
+            (to / "run" / "run.json").write_text(json.dumps(run, indent=1, default=float) + "\n")
+        n += 1
+    print(f"accuracy_study: --record: {n} runs recorded in {dest}", flush=True)
+
+
 def run_in_child(spec: dict, runs: Path, report_only: bool = False) -> dict | None:
     """Run one spec in a child process, or reuse its recorded result; None: ``report_only`` and no current result."""
     folder = runs / run_id(spec)
@@ -317,8 +336,9 @@ def run_in_child(spec: dict, runs: Path, report_only: bool = False) -> dict | No
 
 # -- the study --------------------------------------------------------------------------------
 
-def specs(size: str, states, only=None) -> list[dict]:
-    """The runs of a study size: references first, then each knob seed by seed; ``only``: those setting labels."""
+def specs(size: str, states, only=None, seeds=None) -> list[dict]:
+    """The runs of a study size: references first, then each knob seed by seed; ``only``: those setting labels,
+    ``seeds``: these seeds instead of the size's (more pairs for a few rows; each row's spread is over its own seeds)."""
     allowed = {"reduced": REDUCED_KNOBS, "tiny": list(TINY_KNOBS), "full": [k[1] for k in KNOBS]}[size]
     if only:
         unknown = sorted(set(only) - {k[1] for k in KNOBS})
@@ -329,7 +349,7 @@ def specs(size: str, states, only=None) -> list[dict]:
     knobs = [("reference", "reference", {})] + sorted((k for k in KNOBS if k[1] in allowed),
                                                       key=lambda k: allowed.index(k[1]))
     out = []
-    for seed in BASE[size]["seeds"]:
+    for seed in seeds or BASE[size]["seeds"]:
         for knob, label, change in knobs:
             for state in states:
                 slug = "".join(ch if ch.isalnum() else "_" for ch in f"{knob}_{label}")[:40]
@@ -376,9 +396,13 @@ def summarise(results: list[dict]) -> list[dict]:
         row["state_agreement"] = sum(agree) / len(agree) if agree else None
         row["states"] = "/".join(sorted({r["outcomes"]["state"] for r in ok})) if ok else ""
         worst = 0.0
+        # the spread of the references of this row's seeds (all of them for the reference row): a row run on
+        # more seeds than another is judged against its own pairs' spread, and the rows' numbers do not change
+        # when references of new seeds are added
+        mine = {r["spec"]["seed"] for r in rr}
         for k in OUTCOMES:
             m = _mean([r["outcomes"].get(k) for r in ok])
-            ref_vals = [r["outcomes"].get(k) for r in ref if r.get("outcomes")]
+            ref_vals = [r["outcomes"].get(k) for r in ref if r.get("outcomes") and r["spec"]["seed"] in mine]
             sd = _std(ref_vals)
             row[f"{k}"] = m
             # paired: each run against the reference run of the same seed (same placement and, unless
@@ -415,7 +439,7 @@ def _failure(errors: list[str]) -> str:
 def paired_table(results: list[dict]) -> str:
     """The README's table: each setting's runs paired with the reference run of the same seed (same placement
     and, unless the knob changes it, noise). A cell is the mean difference over the pairs, then in brackets
-    that difference in seed spreads of the reference (its standard deviation over seeds) and the paired t
+    that difference in seed spreads of the reference (its standard deviation over the row's seeds) and the paired t
     (mean / standard error of the differences; "identical runs" when every pair is equal). Per state the
     outcomes every reference run defines and some run makes nonzero; dt is the runs' time step, CPU their own
     over the reference's."""
@@ -451,7 +475,7 @@ def paired_table(results: list[dict]) -> str:
                      f"{sum(runs[s]['outcomes']['state'] == ref_ok[s]['outcomes']['state'] for s in ok)}/{len(ok)}"]
             for k in keys:
                 _, fmt, scale = PAIRED_OUTCOMES[k]
-                ref_vals = [ref_ok[s]["outcomes"][k] for s in ref_ok]
+                ref_vals = [ref_ok[s]["outcomes"][k] for s in seeds]  # the references of this row's seeds
                 spread = _std(ref_vals)
                 if key[1] == "reference":
                     m = _mean(ref_vals)
@@ -546,14 +570,22 @@ def main(argv=None):
     ap.add_argument("--settings", nargs="+", metavar="LABEL",
                     help="only these settings (labels of KNOBS, e.g. '0.2/kappa' 'rng uniform'), with the "
                     "references: a study in pieces (it is resumable, and --report tabulates every run so far)")
+    ap.add_argument("--seeds", nargs="+", type=int, metavar="SEED",
+                    help="these seeds instead of the size's (e.g. more pairs for a few --settings; the references of "
+                    "these seeds run too)")
+    ap.add_argument("--record", type=Path, metavar="DIR",
+                    help="with --report: also copy each reported run's result.json and run.json (without its table "
+                    "report) to DIR/runs, a record small enough to commit; --report --out DIR tabulates it again")
     args = ap.parse_args(argv)
+    if args.record and not args.report:
+        raise SystemExit("accuracy_study: --record needs --report (it records the runs already done)")
     size = "tiny" if args.tiny else "full" if args.full else "reduced"
     out = args.out / "study" if args.out == C.RESULTS else args.out
     if size != "reduced" and args.out == C.RESULTS:
         out = C.RESULTS / f"study_{size}"
     runs = out / "runs"
     runs.mkdir(parents=True, exist_ok=True)
-    todo = specs(size, TINY_STATES if size == "tiny" else args.states, args.settings)
+    todo = specs(size, TINY_STATES if size == "tiny" else args.states, args.settings, args.seeds)
     results = []
     if args.reanalyse:
         chosen = {run_id(s) for s in todo}
@@ -572,6 +604,8 @@ def main(argv=None):
                 results.append(r)
         if not results:
             raise SystemExit(f"accuracy_study: --report: no runs in {runs}; run the study first (without --report)")
+        if args.record:
+            record(results, runs, args.record / "runs")
         return report(out, results)
     t0 = time.perf_counter()
     with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
