@@ -16,13 +16,22 @@ density, psi6, deposit count, primary-bound fraction and t_c. For each knob and 
 
 Outputs in OUT (default benchmarks/results/study): runs/<id>/result.json (one per run, reused when
 the study is restarted: the study is resumable), study.csv (one row per state x knob), the Pareto
-plot pareto.png (cost vs worst error/spread) and README_table.md (the table for the README).
+plot pareto.png (per state: CPU over the reference's vs the worst |mean paired difference| in seed
+spreads), README_table.md and README_table_paired.md (the README's table: each setting paired with the
+reference of the same seed, in spreads of the references of its own seeds, with the paired t).
+
+The runs behind the README's full-study rows since fe3e76b are committed, a few kB each, in
+benchmarks/records/study_full (``--report --record DIR`` writes such a record): ``--report --runs
+benchmarks/records/study_full`` tabulates and plots them again without running anything, and
+tests/test_benchmarks.py checks that the README's rows are the record's, and the record current.
 
     nice .venv/bin/python benchmarks/accuracy_study.py --reduced   # <= 40 min of one core (2 seeds)
     .venv/bin/python benchmarks/accuracy_study.py --full -j 2      # every knob, 4 seeds, 300 particles
     .venv/bin/python benchmarks/accuracy_study.py --tiny           # seconds: the test suite runs this
     .venv/bin/python benchmarks/accuracy_study.py --report         # tables and plot from the runs so far
     .venv/bin/python benchmarks/accuracy_study.py --full --settings 0.2/kappa   # one knob (and the references)
+    .venv/bin/python benchmarks/accuracy_study.py --full --settings "preset balanced" --seeds 15 16  # more pairs
+    .venv/bin/python benchmarks/accuracy_study.py --full --report --runs benchmarks/records/study_full --out /tmp/s
 """
 
 from __future__ import annotations
@@ -78,7 +87,7 @@ KNOBS = [
     # the coarser well lets the contact limit bind: how far may dt_safety scale it there
     ("well_resolution", "0.2/kappa, dt_safety 1.4", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.4}}),
     ("well_resolution", "0.2/kappa, dt_safety 1.8", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.8}}),
-    # 1.38x the contact limit stopped 2 of 20 flocculated runs with the coarse well: is 1.2x a safe cap?
+    # 1.38x the contact limit stopped 2 of 24 flocculated runs with the coarse well: is 1.2x a safe cap?
     ("well_resolution", "0.2/kappa, dt_safety 1.2", {"numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.2}}),
     ("h_min", "4 nm", {"numerics": {"h_min_nm": 4.0}}),
     ("h_min", "1 nm", {"numerics": {"h_min_nm": 1.0}}),
@@ -436,20 +445,19 @@ def _failure(errors: list[str]) -> str:
     return "refused at build: `" + e.split("InputError: ")[-1].split(";")[0] + "`" if "InputError" in e else f"`{e[:60]}`"
 
 
-def paired_table(results: list[dict]) -> str:
-    """The README's table: each setting's runs paired with the reference run of the same seed (same placement
-    and, unless the knob changes it, noise). A cell is the mean difference over the pairs, then in brackets
-    that difference in seed spreads of the reference (its standard deviation over the row's seeds) and the paired t
-    (mean / standard error of the differences; "identical runs" when every pair is equal). Per state the
-    outcomes every reference run defines and some run makes nonzero; dt is the runs' time step, CPU their own
-    over the reference's."""
+def paired_rows(results: list[dict]) -> list[dict]:
+    """Each setting's runs paired with the reference run of the same seed (same placement and, unless the knob
+    changes it, noise), per state, the reference first: ``seeds`` (paired with a reference), ``ok`` (ran),
+    ``errors``, ``agree`` (state as the reference's, of ``ok``), ``keys`` (the state's outcomes: those every
+    reference run defines and some run makes nonzero), per outcome ``out[key]`` = (mean difference, its spread
+    of the reference over the row's seeds, paired t or None: identical runs, inf: no spread) or for the
+    reference (mean, spread), ``dts`` and ``cpu_ratio`` (the runs' own CPU over their references')."""
     by: dict[tuple, dict[int, dict]] = {}
     for r in results:
         sp = r["spec"]
         by.setdefault((sp["state"], sp["knob"], sp["label"]), {})[sp["seed"]] = r
     order = [k[0] for k in KNOBS]
-    lines: list[str] = []
-    header_keys = None
+    rows: list[dict] = []
     for state in STATES:
         ref = by.get((state, "reference", "reference"), {})
         ref_ok = {s: r for s, r in ref.items() if r.get("outcomes")}
@@ -458,42 +466,68 @@ def paired_table(results: list[dict]) -> str:
         mine = [r for k, rr in by.items() if k[0] == state for r in rr.values() if r.get("outcomes")]
         keys = [k for k in PAIRED_OUTCOMES if all(r["outcomes"].get(k) is not None for r in ref_ok.values())
                 and any(r["outcomes"].get(k) for r in mine)]  # an outcome zero in every run says nothing
-        if keys != header_keys:  # one table per set of outcomes (no deposit band forms in a coagulated run)
-            lines += ([""] if lines else []) + [
-                "| " + " | ".join(["state", "knob", "setting", "runs ok", "state = ref"]
-                                  + [f"{PAIRED_OUTCOMES[k][0]}: mean difference (spreads; paired t)" for k in keys]
-                                  + ["dt (s)", "CPU (x ref)"]) + " |", "|" + "---|" * (7 + len(keys))]
-            header_keys = keys
         settings = sorted((k for k in by if k[0] == state and k[1] != "reference"),
                           key=lambda k: (order.index(k[1]) if k[1] in order else len(order), k[2]))
         for key in [(state, "reference", "reference")] + settings:
             runs = by[key]
             seeds = sorted(set(runs) & set(ref_ok))
             ok = [s for s in seeds if runs[s].get("outcomes") and not runs[s].get("error")]
-            errors = [runs[s]["error"] for s in seeds if runs[s].get("error")]
-            cells = [f"{len(ok)}/{len(seeds)}" + (f" ({len(errors)} {_failure(errors)})" if errors else ""),
-                     f"{sum(runs[s]['outcomes']['state'] == ref_ok[s]['outcomes']['state'] for s in ok)}/{len(ok)}"]
+            row = {"state": key[0], "knob": key[1], "setting": key[2], "seeds": seeds, "ok": ok, "keys": keys,
+                   "errors": [runs[s]["error"] for s in seeds if runs[s].get("error")],
+                   "agree": sum(runs[s]["outcomes"]["state"] == ref_ok[s]["outcomes"]["state"] for s in ok), "out": {}}
             for k in keys:
-                _, fmt, scale = PAIRED_OUTCOMES[k]
                 ref_vals = [ref_ok[s]["outcomes"][k] for s in seeds]  # the references of this row's seeds
                 spread = _std(ref_vals)
                 if key[1] == "reference":
-                    m = _mean(ref_vals)
-                    cells.append(fmt.replace("+", "").format(scale * m)
-                                 + ("" if spread is None else " ± " + fmt.replace("+", "").format(scale * spread)))
+                    row["out"][k] = (_mean(ref_vals), spread)
                     continue
                 d = [runs[s]["outcomes"][k] - ref_ok[s]["outcomes"][k] for s in ok if runs[s]["outcomes"].get(k) is not None]
                 if len(d) < 2:
-                    cells.append("-")
                     continue
                 m, sd = _mean(d), _std(d)
-                t = "identical runs" if sd == 0 and m == 0 else "inf" if not sd else f"{m / (sd / math.sqrt(len(d))):+.1f}"
+                t = None if sd == 0 and m == 0 else math.inf if not sd else m / (sd / math.sqrt(len(d)))
+                row["out"][k] = (m, spread, t)
+            row["dts"] = sorted({f"{runs[s]['dt_s']:.2g}" for s in seeds if runs[s].get("dt_s")})
+            row["cpu_ratio"] = (sum(runs[s].get("cpu_s", 0) for s in ok) / sum(ref_ok[s].get("cpu_s", 0) for s in ok)
+                                if ok else None)
+            rows.append(row)
+    return rows
+
+
+def paired_table(results: list[dict]) -> str:
+    """The README's table of :func:`paired_rows`. A cell is the mean difference over the pairs, then in brackets
+    that difference in seed spreads of the reference (its standard deviation over the row's seeds) and the paired
+    t (mean / standard error of the differences; "identical runs" when every pair is equal); dt is the runs'
+    time step, CPU their own over the reference's. One table per set of outcomes."""
+    lines: list[str] = []
+    header_keys = None
+    for row in paired_rows(results):
+        keys = row["keys"]
+        if keys != header_keys:  # no deposit band forms in a coagulated run: another set of outcomes
+            lines += ([""] if lines else []) + [
+                "| " + " | ".join(["state", "knob", "setting", "runs ok", "state = ref"]
+                                  + [f"{PAIRED_OUTCOMES[k][0]}: mean difference (spreads; paired t)" for k in keys]
+                                  + ["dt (s)", "CPU (x ref)"]) + " |", "|" + "---|" * (7 + len(keys))]
+            header_keys = keys
+        ok, errors = row["ok"], row["errors"]
+        cells = [f"{len(ok)}/{len(row['seeds'])}" + (f" ({len(errors)} {_failure(errors)})" if errors else ""),
+                 f"{row['agree']}/{len(ok)}"]
+        for k in keys:
+            _, fmt, scale = PAIRED_OUTCOMES[k]
+            if k not in row["out"]:
+                cells.append("-")
+            elif row["knob"] == "reference":
+                m, spread = row["out"][k]
+                cells.append(fmt.replace("+", "").format(scale * m)
+                             + ("" if spread is None else " ± " + fmt.replace("+", "").format(scale * spread)))
+            else:
+                m, spread, t = row["out"][k]
+                tt = "identical runs" if t is None else "inf" if math.isinf(t) else f"{t:+.1f}"
                 rel = f"{m / spread:+.1f}" if spread else "-"
-                cells.append(f"{fmt.format(scale * m)} ({rel}; {t})")
-            dts = sorted({f"{runs[s]['dt_s']:.2g}" for s in seeds if runs[s].get("dt_s")})
-            cpu = sum(runs[s].get("cpu_s", 0) for s in ok) / sum(ref_ok[s].get("cpu_s", 0) for s in ok) if ok else None
-            cells += [", ".join(dts) or "-", "-" if not cpu else f"{cpu:.2f}"]
-            lines.append(f"| {key[0]} | {key[1]} | {key[2]} | " + " | ".join(cells) + " |")
+                cells.append(f"{fmt.format(scale * m)} ({rel}; {tt})")
+        cpu = row["cpu_ratio"]
+        cells += [", ".join(row["dts"]) or "-", "-" if not cpu else f"{cpu:.2f}"]
+        lines.append(f"| {row['state']} | {row['knob']} | {row['setting']} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -532,23 +566,57 @@ def report(out: Path, results: list[dict]) -> list[dict]:
                      f"{cost} |")
     (out / "README_table.md").write_text("\n".join(lines) + "\n")
     (out / "README_table_paired.md").write_text(paired_table(results))
-    # Pareto plot: cost vs worst error / spread, one colour per state
-    fig, ax, path = C.figure(out, "pareto")
-    for state, mk in zip(STATES, "osD", strict=True):
-        rr = [r for r in rows if r["state"] == state and r.get("cpu_s_per_sim_s")]
-        if not rr:
-            continue
-        ax.scatter([r["cpu_s_per_sim_s"] for r in rr], [max(r["worst_err_over_spread"], 1e-2) for r in rr],
-                   marker=mk, label=state)
-        for r in rr:
-            ax.annotate(r["setting"] if r["knob"] != "reference" else "reference",
-                        (r["cpu_s_per_sim_s"], max(r["worst_err_over_spread"], 1e-2)), fontsize=6)
-    ax.axhline(1.0, color="k", lw=0.8, ls="--")
-    ax.set(xscale="log", yscale="log", xlabel="CPU s per simulated s (whole run, 1 core)",
-           ylabel="worst |error| / seed spread (outcomes)", title="accuracy vs cost (below 1: not measurable)")
-    ax.legend()
-    C.save(fig, path)
+    pareto_plot(out / "pareto.png", paired_rows(results))
     return rows
+
+
+#: the paired difference (in seed spreads of the reference) that settings finer than the reference reach with
+#: 4 seeds in the full study (README "What the comparison resolves"): below it a difference is not resolved
+RESOLVED_SPREADS = 2.0
+
+
+def pareto_plot(path: Path, prows: list[dict]) -> None:
+    """Cost against accuracy, one panel per state: each setting's CPU over its references' (x, log) against its
+    worst outcome difference, |mean paired difference| / the references' seed spread (y: the brackets of the
+    README table); the band below ``RESOLVED_SPREADS`` is what finer settings move too. A setting some of whose
+    runs stopped is a red cross labelled with the count; one whose runs all stopped or were refused has no point."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
+    states = [st for st in STATES if any(r["state"] == st for r in prows)]
+    fig, axes = plt.subplots(1, max(1, len(states)), figsize=(5.2 * max(1, len(states)), 4.6),
+                             layout="constrained", squeeze=False)
+    for ax, state in zip(axes[0], states, strict=False):
+        rows = [r for r in prows if r["state"] == state and r["knob"] != "reference" and r["ok"] and r["cpu_ratio"]]
+        ax.axhspan(0, RESOLVED_SPREADS, color="0.9", zorder=0)
+        ax.scatter([1.0], [0.0], marker="*", s=90, color="k", zorder=3)
+        ax.annotate("reference", (1.0, 0.0), fontsize=6, xytext=(3, 3), textcoords="offset points")
+        placed: list[tuple[float, float]] = []
+        for r in rows:
+            worst = max((abs(v[0]) / v[1] for v in r["out"].values() if v[1]), default=0.0)
+            stopped = len(r["seeds"]) - len(r["ok"])
+            style = dict(marker="x", color="tab:red") if stopped else dict(marker="o", color="tab:blue")
+            ax.scatter([r["cpu_ratio"]], [worst], s=22, zorder=3, **style)
+            label = r["setting"] + (f" ({stopped}/{len(r['seeds'])} stopped)" if stopped else "")
+            # points that (nearly) coincide get their labels stacked downwards instead of printed over each other
+            near = sum(abs(math.log10(r["cpu_ratio"] / x)) < 0.06 and abs(worst - y) < 0.12 for x, y in placed)
+            placed.append((r["cpu_ratio"], worst))
+            ax.annotate(label, (r["cpu_ratio"], worst), fontsize=5.5, xytext=(3, 2 - 7 * near), textcoords="offset points")
+        outs = ", ".join(PAIRED_OUTCOMES[k][0] for k in (rows[0]["keys"] if rows else []))
+        ax.set(xscale="log", ylim=(-0.2, None), xlabel="CPU (x the reference's, the same seeds)",
+               ylabel=f"worst |mean paired difference| / seed spread\n({outs})", title=state)
+        ax.xaxis.set_major_locator(matplotlib.ticker.FixedLocator([0.1, 0.2, 0.3, 0.5, 1, 2, 3, 5]))
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.text(0.01, 0.01, f"below {RESOLVED_SPREADS:g}: finer settings move as far", transform=ax.transAxes,
+                fontsize=6, color="0.35", va="bottom")
+    fig.suptitle("accuracy study: what each setting saves and what it moves")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
 
 
 def main(argv=None):
@@ -573,9 +641,12 @@ def main(argv=None):
     ap.add_argument("--seeds", nargs="+", type=int, metavar="SEED",
                     help="these seeds instead of the size's (e.g. more pairs for a few --settings; the references of "
                     "these seeds run too)")
+    ap.add_argument("--runs", type=Path, metavar="DIR",
+                    help="the run folders (default: OUT/runs); e.g. --report --runs benchmarks/records/study_full "
+                    "tabulates the committed record")
     ap.add_argument("--record", type=Path, metavar="DIR",
                     help="with --report: also copy each reported run's result.json and run.json (without its table "
-                    "report) to DIR/runs, a record small enough to commit; --report --out DIR tabulates it again")
+                    "report) to DIR, a record small enough to commit (benchmarks/records/study_full)")
     args = ap.parse_args(argv)
     if args.record and not args.report:
         raise SystemExit("accuracy_study: --record needs --report (it records the runs already done)")
@@ -583,7 +654,9 @@ def main(argv=None):
     out = args.out / "study" if args.out == C.RESULTS else args.out
     if size != "reduced" and args.out == C.RESULTS:
         out = C.RESULTS / f"study_{size}"
-    runs = out / "runs"
+    runs = args.runs or out / "runs"
+    if args.runs and not args.runs.is_dir():
+        raise SystemExit(f"accuracy_study: --runs: {args.runs} is not a folder")
     runs.mkdir(parents=True, exist_ok=True)
     todo = specs(size, TINY_STATES if size == "tiny" else args.states, args.settings, args.seeds)
     results = []
@@ -605,7 +678,7 @@ def main(argv=None):
         if not results:
             raise SystemExit(f"accuracy_study: --report: no runs in {runs}; run the study first (without --report)")
         if args.record:
-            record(results, runs, args.record / "runs")
+            record(results, runs, args.record)
         return report(out, results)
     t0 = time.perf_counter()
     with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:

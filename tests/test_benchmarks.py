@@ -203,3 +203,63 @@ def test_the_paired_table_gives_mean_differences_in_spreads_and_the_paired_t():
     stopped, = [ln for ln in lines if "2 x the dt limit" in ln]
     assert "| 0/2 (2 `Pair distance < table inner cutoff`) | 0/0 | - | - | - |" in stopped
     assert lines.index(stopped) < lines.index(rng)  # in the order of KNOBS: dt before noise
+
+
+def test_a_rows_spread_is_over_its_own_seeds():
+    """References of more seeds (--seeds) change the reference row but not a row paired on fewer seeds: its
+    spread is over its own seeds' references. By hand: seeds 1, 2 as above (spread 0.0707); a reference of
+    seed 3 at 0.90 makes the reference row 0.733 ± 0.153, the 2-seed row stays +0.015 (+0.2; +3.0)."""
+    import accuracy_study as A
+
+    def run(label, seed, packing, knob="noise"):
+        o = {"state": "flocculated", "packing_density": packing, "psi6": 0.5, "deposit_count": 100, "f_primary": 0.0,
+             "f_secondary": 0.9, "t_c_s": None}
+        return {"spec": {"state": "flocculated", "knob": knob, "label": label, "seed": seed}, "outcomes": o,
+                "error": None, "dt_s": 1.4e-7, "cpu_s": 10.0 if label == "reference" else 5.0}
+
+    results = [run("reference", s, p, knob="reference") for s, p in ((1, 0.60), (2, 0.70), (3, 0.90))]
+    results += [run("rng uniform", 1, 0.62), run("rng uniform", 2, 0.71)]
+    lines = A.paired_table(results).splitlines()
+    ref, = [ln for ln in lines if "| reference |" in ln]
+    assert "| 3/3 | 3/3 | 0.733 ± 0.153 |" in ref
+    rng, = [ln for ln in lines if "rng uniform" in ln]
+    assert "| 2/2 | 2/2 | +0.015 (+0.2; +3.0) |" in rng and rng.endswith("| 0.50 |")  # CPU over its own seeds too
+    rows = {r["setting"]: r for r in A.summarise(results)}
+    assert rows["rng uniform"]["packing_density_spread"] == pytest.approx(0.0707107, rel=1e-5)
+    assert rows["reference"]["packing_density_spread"] == pytest.approx(0.152753, rel=1e-5)
+
+
+RECORD = BENCH / "records" / "study_full"
+README = BENCH.parent / "README.md"
+
+
+def _readme_section(title: str) -> list[str]:
+    text = README.read_text()
+    start = text.index(f"### {title}")
+    end = text.find("\n### ", start + 1)
+    return text[start:end].splitlines()
+
+
+def test_the_readme_full_study_rows_are_the_committed_record():
+    """The README's full-study table (stable and flocculated) holds every row of the committed record
+    (benchmarks/records/study_full: the runs' result.json and run.json) digit for digit, and every recorded run
+    still stands for its setting: the scene and time step it ran are what its spec resolves to now (the guard
+    that moves a stale run aside). A preset or default change that moves a recorded run fails here, so the
+    README's numbers cannot silently stop describing the code."""
+    import accuracy_study as A
+
+    folders = sorted(p.parent for p in RECORD.glob("*/result.json"))
+    assert len(folders) >= 100  # the rows made at fe3e76b and after: 92 runs + 40 of the 8-seed rows
+    results = [json.loads((f / "result.json").read_text()) for f in folders]
+    stale = [(f.name, why) for f, r in zip(folders, results, strict=True) if (why := A.stale_key(r["spec"], f))]
+    assert not stale, (f"{len(stale)} recorded runs no longer stand for their settings (first: {stale[:2]}): run those "
+                       "settings again (accuracy_study.py --full --settings LABEL), record them (--report --record "
+                       "benchmarks/records/study_full) and update their README rows")
+    readme = {tuple(c.strip() for c in ln.split("|")[1:4]): ln
+              for ln in _readme_section("The full study: stable and flocculated states") if ln.startswith("| ")}
+    rows = [ln for ln in A.paired_table(results).splitlines() if ln.startswith("| stable") or ln.startswith("| flocc")]
+    assert len(rows) >= 25
+    for ln in rows:
+        key = tuple(c.strip() for c in ln.split("|")[1:4])
+        assert key in readme, f"README lacks the recorded row {key}"
+        assert readme[key] == ln, f"README row {key}:\n  README: {readme[key]}\n  record: {ln}"

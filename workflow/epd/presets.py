@@ -9,18 +9,19 @@ callback interval), never the model approximations a scene states itself (``h_mi
 cutoffs), whose effect on the outcomes the accuracy study reports separately.
 
 The values rest on the full accuracy study (``benchmarks/accuracy_study.py --full``: 300 particles at 10x the
-paper's current, 0.5 s for the stable and flocculated states and 0.1 s for the coagulated one, 4 seeds, each
-setting paired with the reference of the same seed; README "Presets"). Each preset as a whole kept the state in
-12/12 runs. Stable and flocculated: packing and psi6 moved by at most 1.5 (balanced) and 1.8 (fast) seed spreads,
-except balanced's flocculated psi6 (-0.20, 2.2 spreads), at 0.31 and 0.22 of the reference's CPU. Coagulated:
+paper's current, 0.5 s for the stable and flocculated states and 0.1 s for the coagulated one, 4 seeds (8 for
+balanced and the candidates below), each setting paired with the reference of the same seed; README "Presets").
+Each preset as a whole kept the state in every run. Stable and flocculated: packing moved by at most 0.3 (balanced,
+8 seeds) and 1.4 (fast) seed spreads; psi6 is lowered by balanced (-0.064 and -0.180, 2.3 and 1.6 spreads, paired t
+-1.6 and -2.7) and by fast on the flocculated scene (-0.16), at 0.29-0.30 and 0.22-0.33 of the reference's CPU. Coagulated:
 f_primary within 1.3 spreads and t_c within 0.2, at 0.41 of the CPU for both (the hard contact limit binds, which
 no preset scales). Single knobs:
 
 - ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
   the well-resolution limit cost the flocculated deposit at most 1.6 spreads; 2x the contact limit lost one
   stable run of four ("Pair distance < table inner cutoff"), 1.8x none, and 1.8x the contact limit stopped all four
-  flocculated runs (with the well at 0.2/kappa, where it binds), 1.38x (1.4 rounded down) 2 of 20 there and none
-  of 24 stable ones: so the unbonded contact limit takes at most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``)
+  flocculated runs (with the well at 0.2/kappa, where it binds), 1.38x (1.4 rounded down) 2 of 24 there and none
+  of 32 stable ones: so the unbonded contact limit takes at most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``)
   and fast's 1.8 applies in full to the other limits. Hard
   limits (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x: 1.4x the
   cluster contact limit stopped 4 of 4 coagulated runs (2x: 4 of 4), while every other knob there was free.
@@ -34,13 +35,15 @@ no preset scales). Single knobs:
   stopped 1 of 4 flocculated runs at 1.38x the contact limit, so it is not a preset: a preset must not stop.
 - Both presets with the coarse well (study rows ``balanced, well 0.2/kappa`` and ``fast, well 0.2/kappa``, which
   the Fig. 3 triplet's 10-minute goal would need): both take 1.38x the contact limit on the flocculated scene;
-  balanced's stopped 1 of 4 runs and biased the other 3 by 4 spreads in packing. Over all rows 1.38x the
-  contact limit with the coarse well stopped 2 of 20 flocculated runs (none of 24 stable ones), so the well
-  stays at the schema's 0.1/kappa in every preset.
-- Balanced with the coarse well at ``dt_safety`` 1.2 (row ``balanced, well 0.2/kappa, dt_safety 1.2``) ran 8 of 8
-  and came within one spread of the reference on every flocculated outcome at 0.20x the CPU (balanced: 0.31x,
-  psi6 -0.20), the stable one within 1.4 spreads, the coagulated deck unchanged: the candidate for balanced,
-  not adopted yet because the report's Fig. 3 runs use balanced and would have to be run again.
+  balanced's stopped 1 of 8 runs (packing -0.032, t -1.5, over the other 7). Over all rows 1.38x the contact
+  limit with the coarse well stopped 2 of 24 flocculated runs (none of 32 stable ones), so the well stays at the
+  schema's 0.1/kappa in every preset at 1.4.
+- Balanced with the coarse well at ``dt_safety`` 1.2 (row ``balanced, well 0.2/kappa, dt_safety 1.2``, 8 seeds
+  on each scene) ran 16 of 16 and came within 0.3 spreads of the reference on every outcome of both scenes
+  (paired |t| <= 0.5; balanced: psi6 -0.064 and -0.180), at 0.20x the CPU on the flocculated scene (balanced
+  0.29x) and 0.37x on the stable one (0.30x), its coagulated time step balanced's: the candidate for balanced.
+  Not adopted yet: the report's Fig. 3 runs use balanced, so adopting it means running the report again (its
+  runs are not kept with the repository: from nothing, about 3 hours of the 2-core machine).
 - ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
 - Coagulated: every numerics knob was free (state 4/4, within 1 spread); only dt at 1x the hard limit saves
   much (0.45x), and no preset may go beyond it.

@@ -15,11 +15,11 @@ OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under
 #: The largest multiple of the unbonded overdamped contact limit gamma/k_Hertz that numerics.dt_safety may take. The
 #: limit assumes one load per contact; in a deposit under a strong field the lower contacts carry the drift of the
 #: particles above and are stiffer. Measured (benchmarks/accuracy_study.py --full, 300 particles at 10x the paper's
-#: current, 4 seeds each): 1.8x stopped 4 of 4 flocculated runs, 2x 1 of 4 stable ones ("Pair distance < table inner
-#: cutoff"); at 1.38x (what 1.4 gives after rounding dt down) none of 24 stable runs stopped and 2 of 20 flocculated
-#: ones with the well at 0.2/kappa (where the contact limit binds) did. The margin is thin there: a run that stops
-#: says so with the step to use. At 1.2x none of 20 stopped (12 flocculated with the coarse well); a 1.2 cap would
-#: move the stable and closure points of the report (9 decks), so it waits for a run of the report.
+#: current, 4 or 8 seeds each): 1.8x stopped 4 of 4 flocculated runs, 2x 1 of 4 stable ones ("Pair distance < table
+#: inner cutoff"); at 1.38x (what 1.4 gives after rounding dt down) none of 32 stable runs stopped and 2 of 24
+#: flocculated ones with the well at 0.2/kappa (where the contact limit binds) did. The margin is thin there: a run
+#: that stops says so with the step to use. At 1.2x none of 36 stopped (20 flocculated with the coarse well); a 1.2
+#: cap would move the stable and closure points of the report (9 decks), so it waits for a run of the report.
 SOFT_CONTACT_SAFETY_MAX = 1.4
 
 
@@ -173,7 +173,7 @@ class Contact(Effect):
         elif model.overdamped:
             name, lim = "overdamped contact gamma/k_Hertz", float(contact.overdamped_dt_limit(gmin, k_c))
             model.dt_limit_caps[name] = (SOFT_CONTACT_SAFETY_MAX, "beyond it contacts in a deposit under a strong field "
-                                         "blew up in the accuracy study (1.8x: 4 of 4 flocculated runs stopped; 1.4x: 42 of 44 ran)")
+                                         "blew up in the accuracy study (1.8x: 4 of 4 flocculated runs stopped; 1.38x: 54 of 56 ran)")
         else:
             # velocity Verlet with the drag in post_force: half its stability edge for the stiffest mode, the
             # close-packed cluster's where contacts are bonded (a bonded pair at 1.1x its edge rattles out of
