@@ -332,3 +332,58 @@ def test_a_literal_number_in_prose_is_refused_before_any_run():
         check_config(bad)
     with pytest.raises(InputError, match="report.intro"):
         check_config({**ok, "intro": "from 74 runs"})
+
+
+def _report_campaigns(name="report.yaml"):
+    from epd.campaign import load_campaign
+    from epd.report.build import report_campaigns
+
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    config.update(yaml.safe_load((REPO / "config" / name).read_text()))
+    return {c: load_campaign(c, config["campaigns"][c], workdir=REPO) for c in report_campaigns(config["report"])}
+
+
+@pytest.mark.skipif(not COMMITTED.is_file(), reason="docs/reproduction.md is not committed yet (the lead commits it)")
+def test_committed_report_summaries_stand_for_their_points_now():
+    """Every kept summary of the committed report ran the scene its point resolves to now. A changed preset
+    or default would otherwise leave the page describing the old setting (make report rebuilds the page from
+    the kept summaries and reruns nothing); here it fails, naming the key, until the runs are made again."""
+    from epd.report.summary import stale_summary
+    from epd.scene import scene_from_dict
+
+    data = REPO / "docs" / "reproduction" / "data" / "runs"
+    n, stale = 0, []
+    for name, camp in _report_campaigns().items():
+        for r in camp.runs:
+            path = data / name / r.point.id / f"{r.key}.json"
+            assert path.is_file(), f"the committed report has no summary {path}"
+            now = scene_from_dict(r.point.run_scene(r.seed), base_dir=camp.base_path.parent).to_dict()
+            if why := stale_summary(json.loads(path.read_text()), now):
+                stale.append(f"{path.relative_to(REPO)}: {why}")
+            n += 1
+    assert n >= 80
+    assert not stale, f"{len(stale)} summaries of docs/reproduction.md are stale (first: {stale[0]}): run make report"
+
+
+def test_a_stale_kept_summary_is_moved_aside_and_a_current_one_kept(tmp_path):
+    """supersede_stale_summaries: a summary whose recorded scene differs from its point's (here dt_safety, as a
+    preset change would make it) moves to superseded/ with the reason; a current one stays."""
+    from epd.report.summary import supersede_stale_summaries
+    from epd.scene import scene_from_dict
+
+    camps = _report_campaigns("report_tiny.yaml")
+    name, camp = next(iter(camps.items()))
+    r_ok, r_old = camp.runs[0], camp.runs[1]
+    for r, dt_safety in ((r_ok, None), (r_old, 0.123)):
+        scene = scene_from_dict(r.point.run_scene(r.seed), base_dir=camp.base_path.parent).to_dict()
+        if dt_safety is not None:
+            scene["numerics"]["dt_safety"] = dt_safety
+        path = tmp_path / "runs" / name / r.point.id / f"{r.key}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps({"run_id": r.key, "run": {"scene": scene}}))
+    moved = supersede_stale_summaries({name: camp}, tmp_path)
+    assert len(moved) == 1 and "numerics.dt_safety was 0.123" in moved[0]
+    assert (tmp_path / "runs" / name / r_ok.point.id / f"{r_ok.key}.json").is_file()
+    assert not (tmp_path / "runs" / name / r_old.point.id / f"{r_old.key}.json").exists()
+    aside = tmp_path / "superseded" / name / r_old.point.id / f"{r_old.key}.json"
+    assert aside.is_file() and "dt_safety" in aside.with_suffix(".why.txt").read_text()

@@ -25,6 +25,17 @@ if "report" in config:
         if _c not in CAMPAIGNS:
             raise WorkflowError(f"config: report: campaign {_c!r} is used by a section but not defined in campaigns")
 
+    # a kept summary whose run's scene is not what its point resolves to now (a preset's values or a default
+    # changed) moves aside, so that its run is made again instead of silently standing for the new setting
+    from epd.report.summary import supersede_stale_summaries as _supersede_stale_summaries
+
+    try:
+        _dry = bool(workflow.dryrun)
+    except Exception:  # no executor yet: not known to be a dry run
+        _dry = False
+    for _line in _supersede_stale_summaries({c: CAMPAIGNS[c] for c in REPORT_CAMPAIGNS}, REPORT_DATA, dry_run=_dry):
+        print(_line, file=sys.stderr)
+
     def _report_path(p):
         """A report input path: relative to the working directory, else to the repository (Snakefile's folder)."""
         return p if os.path.isabs(p) or os.path.exists(p) else os.path.join(workflow.basedir, p)

@@ -71,9 +71,15 @@ def make_summary(run_dir: str | Path, analysis_json: str | Path, campaign: str, 
 
 
 def write_summary_job(run_dir, analysis_json, out, campaign, point, key, label, bench_run, bench_analyze) -> None:
-    """The report_summary rule: write the summary JSON of one run."""
+    """The report_summary rule: write the summary JSON of one run (refused, naming the key, for a run whose
+    scene is not what its point scene resolves to now: a preset or a default changed since it ran)."""
+    from ..campaign.table import check_run_is_current, scene_file
+
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    run = json.loads((Path(run_dir) / RUN_JSON).read_text())
+    # the workflow directory: the run folder is <root>/results/campaigns/<c>/runs/<point>/<key>
+    check_run_is_current(Path(run_dir), run, scene_file(Path(run_dir).parents[5], campaign, point, int(run["seed"])))
     data = make_summary(run_dir, analysis_json, campaign, point, key, label, bench_run, bench_analyze)
     out.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
 
@@ -85,3 +91,55 @@ def load_summaries(data_dir: str | Path) -> dict[str, dict]:
         s = json.loads(f.read_text())
         out[s["run_id"]] = s
     return out
+
+
+def stale_summary(summary: dict, scene_now: dict) -> str | None:
+    """Why a kept summary no longer stands for its run's point, or None: the first key where the scene it ran
+    (``run.scene``) differs from ``scene_now`` (the point's run scene as the installed epd resolves it)."""
+    from ..campaign.table import scene_differences
+    from ..errors import short
+
+    recorded = (summary.get("run") or {}).get("scene")
+    if recorded is None:
+        return None
+    diff = scene_differences(recorded, scene_now)
+    if not diff:
+        return None
+    key, old, new = diff[0]
+    more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
+    return f"{key} was {short(old)}, resolves to {short(new)} now{more}"
+
+
+def supersede_stale_summaries(campaigns: dict, data_dir: str | Path, dry_run: bool = False) -> list[str]:
+    """Move aside every kept summary (``<data_dir>/runs/<c>/<point>/<key>.json``) whose run no longer stands for
+    its point, so that its run is made again; returns one line per summary moved.
+
+    A report is built from the summaries it keeps (committed with the page), not from run folders. A point's id
+    hashes its scene as written and names its preset, so when a preset's values or a schema default change,
+    the point keeps its id and the kept summary would silently stand for the new setting. Such a summary
+    moves to ``<data_dir>/superseded/<c>/<point>/<key>.json`` with the reason beside it (never deleted).
+    ``campaigns``: name -> :class:`epd.campaign.spec.Campaign`; ``dry_run``: only say what would move.
+    """
+    from ..scene import scene_from_dict
+
+    data_dir = Path(data_dir)
+    moved = []
+    for name, camp in campaigns.items():
+        for r in camp.runs:
+            path = data_dir / "runs" / name / r.point.id / f"{r.key}.json"
+            if not path.is_file():
+                continue
+            check = r.point.run_scene(r.seed)
+            now = scene_from_dict(check, base_dir=camp.base_path.parent).to_dict()
+            why = stale_summary(json.loads(path.read_text()), now)
+            if why is None:
+                continue
+            aside = data_dir / "superseded" / name / r.point.id / path.name
+            if dry_run:
+                moved.append(f"report: {path}: {why}; a run (not a dry run) moves it to {aside} and makes its run again")
+                continue
+            aside.parent.mkdir(parents=True, exist_ok=True)
+            path.replace(aside)
+            aside.with_suffix(".why.txt").write_text(why + "\n")
+            moved.append(f"report: {path}: {why}; moved to {aside}, its run is made again")
+    return moved
