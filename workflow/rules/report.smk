@@ -29,10 +29,9 @@ if "report" in config:
     # changed) moves aside, so that its run is made again instead of silently standing for the new setting
     from epd.report.summary import supersede_stale_summaries as _supersede_stale_summaries
 
-    try:
-        _dry = bool(workflow.dryrun)
-    except Exception:  # no executor yet: not known to be a dry run
-        _dry = False
+    # (workflow.dryrun is not known while the Snakefile is read: the command line says it)
+    _dry = any(a in ("-n", "--dry-run", "--dryrun", "--just-print") or (a[:1] == "-" and a[1:2] != "-" and "n" in a[1:])
+               for a in sys.argv[1:])
     for _line in _supersede_stale_summaries({c: CAMPAIGNS[c] for c in REPORT_CAMPAIGNS}, REPORT_DATA, dry_run=_dry):
         print(_line, file=sys.stderr)
 
