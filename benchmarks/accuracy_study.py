@@ -108,11 +108,14 @@ KNOBS = [
     # the same at dt_safety 1.2: it stopped 1 of 4 flocculated runs at 1.38x the contact limit
     ("preset", "fast, tolerance 1e-3, well 0.2/kappa, dt_safety 1.2",
      {"preset": "fast", "numerics": {"table_tolerance": 1e-3, "well_resolution_debye": 0.2, "dt_safety": 1.2}}),
-    # candidates for both presets with the coarse well, which the Fig. 3 triplet needs for its 10-minute goal
-    # (fast must stay at least as coarse as balanced in every knob)
-    ("preset", "balanced, well 0.2/kappa", {"preset": "balanced", "numerics": {"well_resolution_debye": 0.2}}),
+    # candidates for both presets with the coarse well, which the Fig. 3 triplet needs for its 10-minute goal;
+    # the one at dt_safety 1.2 is balanced since the 8-seed rows, the other two keep balanced's earlier dt_safety
+    ("preset", "balanced, well 0.2/kappa",
+     {"preset": "balanced", "numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.4}}),
     ("preset", "balanced, well 0.2/kappa, dt_safety 1.2",
      {"preset": "balanced", "numerics": {"well_resolution_debye": 0.2, "dt_safety": 1.2}}),
+    ("preset", "balanced before (dt_safety 1.4, well 0.1/kappa)",
+     {"preset": "balanced", "numerics": {"well_resolution_debye": 0.1, "dt_safety": 1.4}}),
     ("preset", "fast, well 0.2/kappa", {"preset": "fast", "numerics": {"well_resolution_debye": 0.2}}),
 ]
 #: the reduced study's knobs, in the order they run (the most informative first: a partial study is usable)

@@ -74,12 +74,12 @@ campaigns:
       run:
         runtime_min: 120
         mem_mb: 3000
-  fig3_coarse_well:
-    description: 'The Fig. 3 stable and flocculated points with the DLVO well resolved at twice the noise step
-      (numerics.well_resolution_debye 0.2: four times the time-step limit the well sets)'
+  fig3_fine_well:
+    description: 'The Fig. 3 stable and flocculated points with the DLVO well resolved at the schema default
+      (numerics.well_resolution_debye 0.1, a quarter of the time-step limit of balanced''s 0.2)'
     base_scene: fig3_stable
     set:
-      numerics.well_resolution_debye: 0.2
+      numerics.well_resolution_debye: 0.1
     points:
     - label: stable
     - label: flocculated
@@ -556,15 +556,16 @@ report:
       over an hour here), so its differences are to be read against the spread of the balanced replicas in the
       Fig. 3 section. Where the contacts in the primary minimum set the time step (the coagulated point), balanced
       runs at that hard limit and accurate at half of it.'
-  - id: settings_coarse_well
+  - id: settings_fine_well
     kind: settings
-    title: A coarser resolution of the DLVO well on the stable and flocculated Fig. 3 points
-    campaign: fig3_coarse_well
+    title: A finer resolution of the DLVO well on the stable and flocculated Fig. 3 points
+    campaign: fig3_fine_well
     accurate: fig3_accurate
-    text: 'The stable and flocculated points take the time step that resolves the DLVO well with the noise step
-      (its root-mean-square length below a fraction of the Debye length). Here that fraction is {paper:well_resolution_coarse}
-      instead of {paper:well_resolution_default} (the limit grows as its square), at the balanced preset otherwise,
-      against the three accurate replicas of the same seeds: whether the well needs the finer resolution.'
+    text: 'The balanced preset resolves the DLVO well with the noise step at {paper:well_resolution_coarse} of the
+      Debye length (the noise step''s root-mean-square length below that fraction); here it is {paper:well_resolution_default},
+      the schema default, which accurate uses too (the limit grows as the square of the fraction), at the balanced
+      preset otherwise, against the three accurate replicas of the same seeds: what the coarser well of balanced
+      costs at the Fig. 3 size, beside the section above.'
   - id: settings_softer
     kind: settings
     title: A softer contact on the coagulated Fig. 3 point

@@ -31,7 +31,7 @@ numbers:
   fig3_field: {value: 491, unit: "V/m", source: "our choice: workflow/epd/scenes/fig3_*.yaml (bulk field j/sigma, set by the current density)", quote: "the same bulk field in the three Fig. 3 suspensions"}
   softening_paper_scenes: {value: 1.0e-5, unit: "", source: "our choice: numerics.contact_softening of the paper_* scenes", quote: "contact softening of the paper scenes"}
   well_resolution_default: {value: 0.1, unit: "1/kappa", source: "our choice: the default of numerics.well_resolution_debye", quote: "the DLVO well resolution"}
-  well_resolution_coarse: {value: 0.2, unit: "1/kappa", source: "our choice: campaign fig3_coarse_well of config/report.yaml", quote: "a coarser DLVO well resolution"}
+  well_resolution_coarse: {value: 0.2, unit: "1/kappa", source: "our choice: numerics.well_resolution_debye of the balanced preset (epd/presets.py)", quote: "a coarser DLVO well resolution"}
   softening_softer: {value: 3.3e-7, unit: "", source: "our choice: campaign fig3_soft of config/report.yaml", quote: "a six times softer contact"}
   softening_report: {value: 2.0e-6, unit: "", source: "our choice: numerics.contact_softening of the fig3_* scenes and the report's sweeps", quote: "contact softening of the report"}
   ksp_mgoh2: {value: 5.6e-12, unit: "mol^3/l^3", source: "solubility product of Mg(OH)2 at 25 C (CRC Handbook)", quote: "Ksp of Mg(OH)2"}

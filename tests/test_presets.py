@@ -45,9 +45,11 @@ def test_presets_are_ordered_by_resolution_and_valid():
     assert acc["table_tolerance"] <= bal["table_tolerance"] <= fast["table_tolerance"]
     assert acc["state_bins"] >= bal["state_bins"] >= fast["state_bins"]
     assert acc["callback_interval"] <= bal["callback_interval"] <= fast["callback_interval"]
+    # the well: balanced resolves it at 0.2/kappa; fast keeps the schema's 0.1/kappa, because with the coarse well
+    # its contact limit would bind at 1.38x, which stopped 2 of 24 flocculated runs of the full study
     well = SCHEMA["numerics"]["well_resolution_debye"].default
-    assert acc.get("well_resolution_debye", well) <= bal.get("well_resolution_debye", well) \
-        <= fast.get("well_resolution_debye", well)
+    assert acc.get("well_resolution_debye", well) == fast.get("well_resolution_debye", well) == well
+    assert bal["well_resolution_debye"] == 2 * well
     assert acc != bal != fast
     for p in PRESETS.values():
         for k, v in p.items():
@@ -80,18 +82,18 @@ def test_dt_safety_is_bounded_below_explicit_eulers_stability_limit():
 
 def test_fast_preset_goes_beyond_the_accuracy_limit_and_says_so():
     """paper_stable (primary minimum behind a 324 kT barrier): the unbonded contact limit gamma/k binds and is soft
-    but capped at 1.4x (SOFT_CONTACT_SAFETY_MAX: 1.8x of it blew up deposits in the full study), so fast and
-    balanced both take 1.4x it; the header and Deck.warnings (run.json) say so, naming the preset and the cap."""
+    but capped at 1.4x (SOFT_CONTACT_SAFETY_MAX: 1.8x of it blew up deposits in the full study), so fast takes 1.4x
+    it and balanced its own 1.2x; the header and Deck.warnings (run.json) say so, naming the preset (and the cap)."""
     from epd.deck import build_deck
     from epd.effects.contact import SOFT_CONTACT_SAFETY_MAX
 
     acc = build_deck(scene_from_dict(_raw(preset="accurate")))
     limit = acc.dt_limit_s
     assert SOFT_CONTACT_SAFETY_MAX == 1.4 and "overdamped contact gamma/k_Hertz" in acc.dt_limits
-    for name, dt_safety in (("fast", 1.8), ("balanced", 1.4)):
+    for name, dt_safety, factor in (("fast", 1.8, 1.4), ("balanced", 1.2, 1.2)):
         deck = build_deck(scene_from_dict(_raw(preset=name)))
         assert deck.dt_limit_s == pytest.approx(limit, rel=1e-3)
-        assert limit < deck.dt_s <= 1.4 * limit and deck.dt_s >= 0.97 * 1.4 * limit
+        assert limit < deck.dt_s <= factor * limit and deck.dt_s >= 0.97 * factor * limit
         w = [w for w in deck.warnings if w.startswith("TIME STEP BEYOND THE ACCURACY LIMIT")]
         assert len(w) == 1 and f"numerics.dt_safety {dt_safety:g} (preset {name})" in w[0]
         assert "# WARNING: TIME STEP BEYOND THE ACCURACY LIMIT" in deck.text()
