@@ -1,6 +1,7 @@
 # The Fig. 3 triplet of issue 10 (stable, flocculated, coagulated; 300 particles, 3 seeds each) at the balanced
-# preset, and the same with the two levers measured in the README (the DLVO well at 0.2/kappa for stable and
-# flocculated, a contact 6x softer for coagulated). Timed on 2 cores with
+# preset, and the same with the lever measured in the README for the coagulated point (a contact 6x softer;
+# the other lever, the DLVO well at 0.2/kappa for stable and flocculated, is balanced's own since the 8-seed
+# rows of the accuracy study). Timed on 2 cores with
 #   nice .venv/bin/snakemake results/campaigns/fig3_triplet/table.csv --profile workflow/profiles/local --configfile config/campaigns/fig3_triplet.yaml
 # (and .../fig3_triplet_levers/table.csv); README "The Fig. 3 triplet at the balanced preset".
 scenes: []
@@ -22,15 +23,13 @@ campaigns:
     resources:
       run: {runtime_min: 240, mem_mb: 3000}
   fig3_triplet_levers:
-    description: 'Fig. 3 triplet at the balanced preset with the two levers'
+    description: 'Fig. 3 triplet at the balanced preset with the softer coagulated contact'
     base_scene: fig3_stable
     points:
     - label: stable
-      numerics.well_resolution_debye: 0.2
     - label: flocculated
       suspension.mg_mM: 0.5
       process.current_density_mA_cm2: 1.5
-      numerics.well_resolution_debye: 0.2
     - label: coagulated
       suspension.mg_mM: 8.0
       process.current_density_mA_cm2: 20.0

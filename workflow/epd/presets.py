@@ -13,7 +13,7 @@ paper's current, 0.5 s for the stable and flocculated states and 0.1 s for the c
 balanced), each setting paired with the reference of the same seed; README "Presets"; the runs of its rows since
 fe3e76b are in benchmarks/records/study_full):
 
-- ``balanced`` (since adopt-balanced; before: ``dt_safety`` 1.4 with the schema's well at 0.1/kappa, study row
+- ``balanced`` (since the 8-seed rows of the full study; before: ``dt_safety`` 1.4 with the schema's well at 0.1/kappa, study row
   ``balanced before (dt_safety 1.4, well 0.1/kappa)``): the DLVO well resolved at 0.2/kappa and ``dt_safety`` 1.2.
   Over 8 seeds on each scene (16 of 16 ran) within 0.3 seed spreads of the reference on every outcome (paired
   |t| <= 0.5), at 0.20x the reference's CPU on the flocculated scene and 0.37x on the stable one; the balanced
