@@ -156,8 +156,8 @@ def _time_step(model: Model) -> None:
         model.warnings.append(
             f"TIME STEP BEYOND THE ACCURACY LIMIT: dt = {dt:.3g} s is {dt / limit:.3g} x the limit {limit:.3g} s "
             f"({which}; {dt_origin(num)}): contacts relax with overshoot; explicit Euler is linearly stable below 2x, "
-            "but in the accuracy study deposits under a strong field blew up at 1.4x the contact limit (2 flocculated "
-            "runs in 20) and beyond; if the run stops, lower numerics.dt_safety")
+            "but in the accuracy study deposits under a strong field blew up at 1.4x the contact limit (2 of 24 "
+            "flocculated runs) and beyond; if the run stops, lower numerics.dt_safety")
     model.dt_s, model.dt_limits = float(dt), limits
     duration = d["process"]["duration_s"]
     model.n_steps = max(1, int(math.ceil(duration / dt - 1e-9)))
