@@ -243,7 +243,7 @@ def stale_key(spec: dict, folder: Path) -> str | None:
     rows, whose explicit dt the study derives). Runs without a run.json (refused at build) have nothing
     to compare.
     """
-    from epd.campaign.table import scene_differences
+    from epd.campaign.table import first_scene_difference
     from epd.scene import scene_from_dict
 
     meta = folder / "run" / "run.json"
@@ -255,9 +255,9 @@ def stale_key(spec: dict, folder: Path) -> str | None:
         return None
     scene = scene_from_dict(scene_dict(spec["state"], spec["size"], spec["change"], spec["seed"]))
     derived = {"numerics.dt_s", "numerics.allow_unstable_dt"} if "dt_factor" in spec["change"] else set()
-    diff = [d for d in scene_differences(recorded, scene.to_dict()) if d[0] not in derived]
-    if diff:
-        return f"{diff[0][0]} was {diff[0][1]!r}, resolves to {diff[0][2]!r} now"
+    why = first_scene_difference(recorded, scene.to_dict(), ignore=derived)
+    if why:
+        return why
     if not derived and run.get("dt_s") is not None:
         from epd.deck import time_step_plan
 

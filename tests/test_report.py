@@ -348,20 +348,14 @@ def test_committed_report_summaries_stand_for_their_points_now():
     """Every kept summary of the committed report ran the scene its point resolves to now. A changed preset
     or default would otherwise leave the page describing the old setting (make report rebuilds the page from
     the kept summaries and reruns nothing); here it fails, naming the key, until the runs are made again."""
-    from epd.report.summary import stale_summary
-    from epd.scene import scene_from_dict
+    from epd.report.summary import supersede_stale_summaries
 
-    data = REPO / "docs" / "reproduction" / "data" / "runs"
-    n, stale = 0, []
-    for name, camp in _report_campaigns().items():
-        for r in camp.runs:
-            path = data / name / r.point.id / f"{r.key}.json"
-            assert path.is_file(), f"the committed report has no summary {path}"
-            now = scene_from_dict(r.point.run_scene(r.seed), base_dir=camp.base_path.parent).to_dict()
-            if why := stale_summary(json.loads(path.read_text()), now):
-                stale.append(f"{path.relative_to(REPO)}: {why}")
-            n += 1
-    assert n >= 80
+    data = REPO / "docs" / "reproduction" / "data"
+    campaigns = _report_campaigns()
+    runs = [data / "runs" / name / r.point.id / f"{r.key}.json" for name, camp in campaigns.items() for r in camp.runs]
+    missing = [p for p in runs if not p.is_file()]
+    assert len(runs) >= 80 and not missing, f"the committed report has no summary {missing[:1]}"
+    stale = supersede_stale_summaries(campaigns, data, dry_run=True)  # the check make report makes, moving nothing
     assert not stale, f"{len(stale)} summaries of docs/reproduction.md are stale (first: {stale[0]}): run make report"
 
 

@@ -100,6 +100,18 @@ def scene_differences(recorded, now, prefix: str = "") -> list[tuple[str, object
     return [] if recorded == now else [(prefix, recorded, now)]
 
 
+def first_scene_difference(recorded, now, ignore=()) -> str | None:
+    """The first difference of two resolved scenes (:func:`scene_differences`, keys in ``ignore`` left out) as
+    ``"<key> was <old>, resolves to <new> now"`` (plus how many more), or None: why a recorded run or summary
+    no longer stands for its scene (the report's kept summaries, the accuracy study's runs)."""
+    diff = [d for d in scene_differences(recorded, now) if d[0] not in ignore]
+    if not diff:
+        return None
+    key, old, new = diff[0]
+    more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
+    return f"{key} was {short(old)}, resolves to {short(new)} now{more}"
+
+
 def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
     """Refuse (UserError) a run whose physics is not what its point scene asks for now.
 

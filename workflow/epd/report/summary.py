@@ -96,18 +96,10 @@ def load_summaries(data_dir: str | Path) -> dict[str, dict]:
 def stale_summary(summary: dict, scene_now: dict) -> str | None:
     """Why a kept summary no longer stands for its run's point, or None: the first key where the scene it ran
     (``run.scene``) differs from ``scene_now`` (the point's run scene as the installed epd resolves it)."""
-    from ..campaign.table import scene_differences
-    from ..errors import short
+    from ..campaign.table import first_scene_difference
 
     recorded = (summary.get("run") or {}).get("scene")
-    if recorded is None:
-        return None
-    diff = scene_differences(recorded, scene_now)
-    if not diff:
-        return None
-    key, old, new = diff[0]
-    more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
-    return f"{key} was {short(old)}, resolves to {short(new)} now{more}"
+    return None if recorded is None else first_scene_difference(recorded, scene_now)
 
 
 def supersede_stale_summaries(campaigns: dict, data_dir: str | Path, dry_run: bool = False) -> list[str]:
