@@ -161,7 +161,7 @@ def test_tc_classes_and_replica_summary(tmp_path):
 
     def row(pid, x, seed, state, tc):
         return {"point": pid, "suspension.mg_mM": x, "seed": seed, "mpi_ranks": 1, "state": state, "t_c_s": tc,
-                "packing_density": None, "psi6": None, "deposit_count": 0, "simulated_time_s": 2.0,
+                "t_c_source": None, "t_c_class": None, "packing_density": None, "psi6": None, "deposit_count": 0, "simulated_time_s": 2.0,
                 "wall_time_s": 1.0, "run": "r"}
 
     rows = [row("pa", 0.1, 1, "stable", None), row("pa", 0.1, 2, "stable", None), row("pa", 0.1, 3, "flocculated", 40.0),

@@ -1,7 +1,8 @@
 """The campaign's aggregate table (one row per run) and the per-point summary of its replicas.
 
 Row columns: ``point``, ``label`` (campaigns of explicit ``points:`` only), the axis keys, ``seed``, ``mpi_ranks``, ``state`` (final frame, docs/analysis.md),
-``t_c_s`` (empty when not reached), ``packing_density``, ``psi6`` and ``deposit_count`` (final
+``t_c_s``, ``t_c_source`` and ``t_c_class`` (simulated where the run coagulated, else predicted from the
+chemistry: epd.campaign.tc; ``t_c_s`` empty beyond the prediction's horizon), ``packing_density``, ``psi6`` and ``deposit_count`` (final
 frame; empty when there is no deposit band), ``simulated_time_s``, ``wall_time_s`` (run.json) and
 ``run`` (the run folder).
 
@@ -27,7 +28,7 @@ STATES = ("stable", "flocculated", "coagulated")
 #: t_c classes of the paper's Fig. 4 (upper bounds in s); runs where t_c was not reached form a 4th
 TC_CLASSES = ((10.0, "t_c < 10 s"), (30.0, "t_c < 30 s"), (math.inf, "t_c > 30 s"))
 TC_NOT_REACHED = "t_c not reached"
-FIXED = ["seed", "mpi_ranks", "state", "t_c_s", "packing_density", "psi6", "deposit_count",
+FIXED = ["seed", "mpi_ranks", "state", "t_c_s", "t_c_source", "t_c_class", "packing_density", "psi6", "deposit_count",
          "simulated_time_s", "wall_time_s", "run"]
 
 
@@ -147,7 +148,7 @@ def tc_class(t_c_s) -> str:
     for hi, label in TC_CLASSES:
         if t_c_s < hi:
             return label
-    return TC_CLASSES[-1][1]  # pragma: no cover
+    return TC_CLASSES[-1][1]  # +inf: a prediction beyond its horizon
 
 
 def _num(v):
@@ -156,8 +157,11 @@ def _num(v):
 
 def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
     """One row per run of the manifest (epd.campaign.spec.Campaign.manifest), from run.json and analysis.json."""
+    from .tc import tc_columns
+
     root = Path(root)
     out = []
+    predicted: dict = {}
     for p in manifest["points"]:
         for seed in p.get("seeds", manifest["seeds"]):
             key = f"seed{seed}_np{p['tasks']}"
@@ -169,7 +173,8 @@ def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
             label = {"label": p["label"]} if "label" in p else {}
             row = {"point": p["id"], **label, **{k: p["axes"].get(k) for k in manifest["axes"]}, "seed": seed,
                    "mpi_ranks": run.get("mpi_ranks"), "state": final.get("state_resolved", final.get("state")),
-                   "t_c_s": _num(ana.get("t_c_s")), "packing_density": _num(final.get("packing_density")),
+                   **tc_columns(run, _num(ana.get("t_c_s")), predicted, p["id"]),
+                   "packing_density": _num(final.get("packing_density")),
                    "psi6": _num(final.get("psi6")), "deposit_count": final.get("deposit_count"),
                    "simulated_time_s": run.get("simulated_time_s"), "wall_time_s": run.get("wall_time_s"),
                    "run": str(folder.relative_to(root))}
@@ -201,7 +206,7 @@ def read_table(path: str | Path, axes: list[str] | None = None) -> list[dict]:
             for k, v in r.items():
                 if v == "":
                     row[k] = None
-                elif k in ("point", "label", "state", "run"):
+                elif k in ("point", "label", "state", "run", "t_c_source", "t_c_class"):
                     row[k] = v
                 elif k in ("seed", "mpi_ranks", "deposit_count"):
                     row[k] = int(v)
@@ -214,11 +219,20 @@ def read_table(path: str | Path, axes: list[str] | None = None) -> list[dict]:
     return out
 
 
+def _tc_or_inf(row: dict):
+    """A row's t_c; +inf for a prediction beyond its horizon (epd.campaign.tc), None where none is known."""
+    if row.get("t_c_s") is not None:
+        return row["t_c_s"]
+    return math.inf if row.get("t_c_source") == "predicted" else None
+
+
 def summarise(rows_: list[dict], axes: list[str]) -> list[dict]:
     """Per point: axis values, the majority state, its share, the median t_c of the replicas that reached it.
 
     ``state_agreement`` = replicas in the majority state / replicas; ``t_c_s`` is None when fewer
-    than half the replicas reached t_c (the point's class is then "not reached").
+    than half the replicas reached t_c (the point's class is then "not reached"). Rows with a predicted t_c
+    (``t_c_source``, epd.campaign.tc) always have one: beyond the prediction's horizon it counts as +inf (class
+    ``t_c > 30 s``, ``t_c_s`` None).
     """
     by_point: dict[str, list[dict]] = {}
     for r in rows_:
@@ -229,11 +243,12 @@ def summarise(rows_: list[dict], axes: list[str]) -> list[dict]:
         # ties go to the more aggregated state (coagulated > flocculated > stable): the cautious reading
         order = {s: i for i, s in enumerate(STATES)}
         state = max(states, key=lambda s: (states[s], order.get(s, -1)))
-        tcs = sorted(r["t_c_s"] for r in rs if r["t_c_s"] is not None)
+        tcs = sorted(t for r in rs if (t := _tc_or_inf(r)) is not None)
         tc = None
         if 2 * len(tcs) >= len(rs) and tcs:
             m = len(tcs) // 2
             tc = tcs[m] if len(tcs) % 2 else 0.5 * (tcs[m - 1] + tcs[m])
         out.append({"point": pid, **{k: rs[0][k] for k in axes}, "replicas": len(rs), "state": state,
-                    "state_agreement": states[state] / len(rs), "t_c_s": tc, "t_c_class": tc_class(tc)})
+                    "state_agreement": states[state] / len(rs),
+                    "t_c_s": tc if tc is None or math.isfinite(tc) else None, "t_c_class": tc_class(tc)})
     return out

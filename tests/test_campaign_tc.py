@@ -1,0 +1,51 @@
+"""The campaign table's t_c columns (epd.campaign.tc): simulated where the run coagulated, else predicted."""
+
+import math
+
+import pytest
+
+from epd.campaign.table import read_table, summarise, write_table
+from epd.campaign.tc import tc_columns
+from epd.predicted_tc import predict_tc
+from epd.scene import load_scene, scene_from_dict
+
+
+def run_of(j_mA_cm2):
+    d = load_scene("paper_stable").to_dict()
+    d["process"]["current_density_mA_cm2"] = j_mA_cm2
+    return {"scene": scene_from_dict(d).to_dict()}
+
+
+def test_simulated_wins_else_predicted_with_the_papers_classes():
+    cache: dict = {}
+    assert tc_columns(run_of(0.8), 0.004, cache, "p1") == {"t_c_s": 0.004, "t_c_source": "simulated",
+                                                           "t_c_class": "t_c < 10 s"}
+    assert cache == {}  # a simulated t_c needs no prediction
+    col = tc_columns(run_of(0.8), None, cache, "p1")
+    expected = predict_tc(scene_from_dict(run_of(0.8)["scene"])).t_c_s
+    assert col["t_c_source"] == "predicted" and col["t_c_s"] == pytest.approx(expected, rel=1e-9)
+    assert 1.0 < col["t_c_s"] < 10.0 and col["t_c_class"] == "t_c < 10 s"
+    assert list(cache) == ["p1"]
+    # 0.2 mA/cm2 at pH 4 keeps its barrier past the 60 s horizon: no value, the paper's slowest class
+    slow = tc_columns(run_of(0.2), None, cache, "p2")
+    assert slow == {"t_c_s": None, "t_c_source": "predicted", "t_c_class": "t_c > 30 s"}
+
+
+def test_table_round_trip_and_summary_of_predicted_times(tmp_path):
+    axes = ["process.current_density_mA_cm2"]
+
+    def row(pid, x, seed, tc, src, cls):
+        return {"point": pid, axes[0]: x, "seed": seed, "mpi_ranks": 1, "state": "stable", "t_c_s": tc,
+                "t_c_source": src, "t_c_class": cls, "packing_density": None, "psi6": None, "deposit_count": 0,
+                "simulated_time_s": 2.0, "wall_time_s": 1.0, "run": "r"}
+
+    rows = [row("pa", 0.2, 1, None, "predicted", "t_c > 30 s"), row("pa", 0.2, 2, None, "predicted", "t_c > 30 s"),
+            row("pb", 0.8, 1, 5.6, "predicted", "t_c < 10 s"), row("pb", 0.8, 2, 0.9, "simulated", "t_c < 10 s"),
+            row("pc", 0.4, 1, 21.9, "predicted", "t_c < 30 s"), row("pc", 0.4, 2, None, "predicted", "t_c > 30 s")]
+    back = read_table(write_table(rows, axes, tmp_path / "t.csv"))
+    assert back == rows
+    s = {p["point"]: p for p in summarise(back, axes)}
+    assert s["pa"]["t_c_s"] is None and s["pa"]["t_c_class"] == "t_c > 30 s"  # beyond the horizon: > 30 s
+    assert s["pb"]["t_c_s"] == pytest.approx(0.5 * (5.6 + 0.9)) and s["pb"]["t_c_class"] == "t_c < 10 s"
+    # median of 21.9 and +inf: +inf, the slow class
+    assert s["pc"]["t_c_class"] == "t_c > 30 s" and not math.isnan(s["pc"]["state_agreement"])
