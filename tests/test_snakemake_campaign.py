@@ -21,7 +21,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from epd.campaign import load_campaign, read_table, summarise
+from epd.campaign import load_campaign, read_table, summarise, tc_class
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
@@ -85,8 +85,8 @@ def test_aggregate_table_has_one_row_per_run_from_the_runs(done):
     axes = list(spec["axes"])
     rows = read_table(done / "results/campaigns/tiny/table.csv")
     assert len(rows) == 8
-    assert list(rows[0]) == ["point", *axes, "seed", "mpi_ranks", "state", "t_c_s", "packing_density", "psi6",
-                             "deposit_count", "simulated_time_s", "wall_time_s", "run"]
+    assert list(rows[0]) == ["point", *axes, "seed", "mpi_ranks", "state", "t_c_s", "t_c_source", "t_c_class",
+                             "packing_density", "psi6", "deposit_count", "simulated_time_s", "wall_time_s", "run"]
     assert {(r["point"], r["seed"]) for r in rows} == {(p.id, s) for p in camp.points for s in (1, 2)}
     for r in rows:
         p = camp.point(r["point"])
@@ -99,7 +99,11 @@ def test_aggregate_table_has_one_row_per_run_from_the_runs(done):
         assert run["scene"]["domain"]["suspension"]["fraction"] == r["domain.suspension.fraction"]
         assert r["mpi_ranks"] == run["mpi_ranks"] == p.tasks
         assert r["state"] == ana["final"]["state"] in ("stable", "flocculated", "coagulated")
-        assert r["t_c_s"] == (pytest.approx(ana["t_c_s"]) if ana["t_c_s"] is not None else None)
+        if ana["t_c_s"] is not None:
+            assert r["t_c_s"] == pytest.approx(ana["t_c_s"]) and r["t_c_source"] == "simulated"
+        else:  # not coagulated in 2 ms: the chemistry's prediction (epd.campaign.tc), the paper's class
+            assert r["t_c_source"] == "predicted"
+            assert r["t_c_class"] == ("t_c > 30 s" if r["t_c_s"] is None else tc_class(r["t_c_s"]))
         assert r["deposit_count"] == ana["final"]["deposit_count"]
         assert r["simulated_time_s"] == pytest.approx(0.002, rel=1e-3)
         assert r["wall_time_s"] == pytest.approx(run["wall_time_s"]) and r["wall_time_s"] > 0

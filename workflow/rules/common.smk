@@ -7,7 +7,8 @@ from snakemake.utils import validate
 
 import epd
 from epd.campaign import load_campaign
-from epd.errors import InputError
+from epd.campaign.refine import refine_campaign
+from epd.errors import InputError, UserError
 from epd.lammps_runtime import venv_lib_dir
 
 
@@ -94,7 +95,9 @@ def _load_campaigns():
     for name, spec in config.get("campaigns", {}).items():
         try:
             out[name] = load_campaign(name, spec, workdir=os.getcwd(), also=(workflow.basedir,))
-        except InputError as exc:
+            if "refine" in spec:  # the points decided runs add (repeat the invocation for the next level)
+                out[name] = refine_campaign(out[name], root=os.getcwd()).campaign
+        except (InputError, UserError) as exc:
             raise WorkflowError(f"config: {exc}") from None
     return out
 

@@ -168,6 +168,17 @@ $defs:
         type: object
         additionalProperties: false
         properties: {run: {$ref: "#/$defs/job"}}
+      refine:
+        type: object
+        additionalProperties: false
+        required: [levels]
+        description: >-
+          adaptive boundary refinement (epd.campaign.refine): bisect, level by level, neighbours along the refined
+          axes whose majority class differs; points are those of the full grid with (num - 1) 2^levels + 1 values
+        properties:
+          axes: {type: array, minItems: 1, items: {$ref: "#/$defs/scene_key"}, description: "range axes to refine (default: all)"}
+          levels: {type: integer, minimum: 1, maximum: 8, description: bisections of the coarse step}
+          by: {enum: [state, tc_class], default: state, description: what must differ between neighbours}
       figure:
         type: object
         additionalProperties: false

@@ -33,9 +33,10 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 from collections import Counter
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..contract import RUN_JSON
@@ -169,7 +170,7 @@ class RefinedCampaign:
     coarse_points: int
     line_points: int  # points of the fine grid on the coarse grid's lines: what refinement can reach at most
     decided: int
-    per_level: tuple = field(default=())
+    coarse_lines: int = 0  # lines of the coarse grid along the refined axes (one crossing of each: levels points)
 
 
 def _run_key(p: Point, seed: int) -> str:
@@ -238,9 +239,11 @@ def refine_campaign(campaign: Campaign, root: str | Path = ".", validate_scenes:
         _validate_new(campaign, [p for p in points if p.id not in coarse_ids])
     step0 = 2**refine.levels
     on_lines = sum(1 for i in by_index if sum(1 for k in refined if i[k] % step0) <= 1)
+    coarse_shape = [(n - 1) // step0 + 1 if k in refined else n for k, n in enumerate(shape)]
+    lines = sum(math.prod(coarse_shape) // coarse_shape[k] for k in refined)
     out = Campaign(campaign.name, campaign.spec, campaign.base_path, tuple(points), campaign.seeds)
     return RefinedCampaign(out, refine, result, len(by_index), len(campaign.points), on_lines,
-                           sum(1 for i in result.indices if classes.get(i) is not None))
+                           sum(1 for i in result.indices if classes.get(i) is not None), lines)
 
 
 def _fine_values(fine: Campaign, key: str) -> list:
@@ -288,7 +291,18 @@ def format_refinement(r: RefinedCampaign, cpu_per_point_s: float | None = None) 
     lines.append(f"  at most {bound} more points (every coarse line at full resolution: {r.line_points}); "
                  f"the full grid at the same resolution has {r.fine_points} points "
                  f"({now}/{r.fine_points} = {now / r.fine_points:.0%} of it so far)")
+    per = r.refine.levels * r.coarse_lines
+    cost = f", {per * cpu_per_point_s / 3600:.1f} CPU h" if cpu_per_point_s is not None else ""
+    lines.append(f"  each boundary crossing every one of the {r.coarse_lines} coarse lines once adds {per} points{cost}")
     if cpu_per_point_s is not None and bound > 0:
         lines.append(f"  those at most {bound} more points: up to {bound * cpu_per_point_s / 3600:.1f} CPU h at this "
                      "campaign's mean cost per point (their own time steps are planned once they are added)")
     return "\n".join(lines)
+
+
+def refinement_cpu_per_point_s(points) -> float | None:
+    """Mean CPU seconds of one point's runs over the planned points (epd.campaign.plan.PointPlan), or None when
+    no point has a plan and a rate: the price ``epd plan`` puts on each point refinement may still add."""
+    costs = [p.runs * p.plan.atom_steps * p.ns_per_atom_step * 1e-9 for p in points
+             if p.plan is not None and p.ns_per_atom_step is not None]
+    return sum(costs) / len(costs) if costs else None

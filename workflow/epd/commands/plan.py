@@ -32,6 +32,7 @@ def main(args) -> int:
 
     from ..campaign import load_campaign
     from ..campaign.plan import format_plan, orphan_folders, plan_campaign
+    from ..campaign.refine import format_refinement, refine_campaign, refinement_cpu_per_point_s
     from ..errors import InputError, UserError
 
     if args.ns_per_atom_step is not None and not args.ns_per_atom_step > 0:
@@ -55,6 +56,10 @@ def main(args) -> int:
         raise InputError("--campaign", unknown[0], f"one of {', '.join(specs)}")
     for i, name in enumerate(names):
         campaign = load_campaign(name, specs[name], workdir=root)
+        refined = refine_campaign(campaign, root)  # a campaign with `refine:`: its points so far
+        campaign = refined.campaign
         points = plan_campaign(campaign, root, args.ns_per_atom_step)
         print(("\n" if i else "") + format_plan(campaign, points, orphan_folders(campaign, root), args.cores))
+        if refined.refine.levels:
+            print(format_refinement(refined, refinement_cpu_per_point_s(points)))
     return 0
