@@ -147,7 +147,7 @@ def test_refined_points_are_the_full_grids_points_log_axis_bisected_in_log(tmp_p
 
 def paper_class(fig, control, fraction):
     """The paper's stated Fig. 4 states (Discussion), with the boundary tilted by the area fraction when
-    ``fraction`` is not None (more particles coagulate earlier: +-20 % of the control value over 0.1-0.5)."""
+    ``fraction`` is not None (more particles coagulate earlier: +-10 % of the control value over 0.1-0.5)."""
     tilt = 1.0 if fraction is None else 1.0 - 0.5 * (fraction - 0.3)
     if fig == "4a":  # Mg(OH)2 mM: stable < 0.1, flocculated < 2.7, coagulated above
         return "stable" if control < 0.1 * tilt else "flocculated" if control < 2.7 * tilt else "coagulated"
