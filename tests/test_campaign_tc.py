@@ -49,3 +49,26 @@ def test_table_round_trip_and_summary_of_predicted_times(tmp_path):
     assert s["pb"]["t_c_s"] == pytest.approx(0.5 * (5.6 + 0.9)) and s["pb"]["t_c_class"] == "t_c < 10 s"
     # median of 21.9 and +inf: +inf, the slow class
     assert s["pc"]["t_c_class"] == "t_c > 30 s" and not math.isnan(s["pc"]["state_agreement"])
+
+
+def test_validation_on_committed_summaries(tmp_path):
+    """epd.report.tc_validation on two committed points: the equilibrium closure at 0.2 mA/cm2 (coagulated at
+    0.19 s in both runs) and pH 4 at 0.2 mA/cm2 under the paper's closure (stable for 2 s, barrier past 60 s)."""
+    import shutil
+    from pathlib import Path
+
+    from epd.report.tc_validation import format_validation, validate
+
+    data = Path(__file__).resolve().parents[1] / "docs/reproduction/data/runs"
+    for camp, pid in (("closures", "p2216dd2679d8"), ("fig4c", "p14361bde74dd")):
+        shutil.copytree(data / camp / pid, tmp_path / camp / pid)
+    res = validate(tmp_path)
+    f = res["figures"]
+    assert f["runs"] == 4 and f["runs_with_both"] == 2 and f["runs_not_coagulated"] == 2
+    assert f["not_coagulated_predicted_later"] == 2
+    (eq,) = [p for p in res["points"] if p["campaign"] == "closures"]
+    sims = [r["simulated_s"] for r in eq["runs"]]
+    assert sims == pytest.approx([0.1921, 0.1897], abs=1e-3)
+    assert eq["predicted_s"] == pytest.approx(0.203, rel=0.01)  # within 7 % of the simulated
+    assert all(0.9 < r < 1.1 for r in f["ratios_predicted_over_simulated"])
+    assert "runs without a simulated t_c: predicted later than their duration 2, earlier 0" in format_validation(res)

@@ -192,3 +192,16 @@ def load_campaign_values(axis):
     from epd.campaign import axis_values
 
     return axis_values("x", axis)
+
+
+def test_epd_plan_refuses_a_bad_refine_block_in_one_line(tmp_path):
+    import subprocess
+    import sys
+
+    spec = tiny_log_spec()
+    spec["refine"]["levels"] = 9
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({"campaigns": {"t": spec}}))
+    res = subprocess.run([str(Path(sys.executable).parent / "epd"), "plan", str(tmp_path / "c.yaml"), "--root",
+                          str(tmp_path)], capture_output=True, text=True)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert "campaign t: refine.levels" in res.stderr and "1..8" in res.stderr

@@ -206,7 +206,10 @@ def refine_campaign(campaign: Campaign, root: str | Path = ".", validate_scenes:
     """``campaign`` with the points its ``refine`` block adds from the results under ``root`` (a campaign
     without one comes back unchanged, as a RefinedCampaign of levels 0)."""
     root = Path(root)
-    refine = parse_refine(campaign.spec)
+    try:
+        refine = parse_refine(campaign.spec)
+    except InputError as exc:
+        raise InputError(f"campaign {campaign.name}: {exc.field}", exc.value, exc.allowed) from None
     if refine is None:
         n = len(campaign.points)
         return RefinedCampaign(campaign, RefineSpec((), 0, "state"), Refinement(frozenset(), (), ()), n, n, n, 0)
