@@ -89,9 +89,12 @@ def test_undecided_neighbours_wait():
 def test_refine_block_is_checked():
     spec = {"axes": {"a.b": {"start": 1, "stop": 2, "num": 3}, "c.d": [1, 2]}}
     assert parse_refine(spec) is None
-    assert parse_refine({**spec, "refine": {"axes": ["a.b"], "levels": 2}}).by == "state"
+    assert parse_refine({**spec, "refine": {"axes": ["a.b"], "levels": 2}}).by == ("state",)
+    assert parse_refine({**spec, "refine": {"axes": ["a.b"], "levels": 2, "by": ["state", "tc_class"]}}).by == (
+        "state", "tc_class")
     for bad, msg in (({"axes": ["c.d"], "levels": 1}, "range axis"), ({"axes": ["x"], "levels": 1}, "axes of"),
-                     ({"axes": ["a.b"], "levels": 0}, "levels"), ({"axes": ["a.b"], "levels": 1, "by": "x"}, "by")):
+                     ({"axes": ["a.b"], "levels": 0}, "levels"), ({"axes": ["a.b"], "levels": 1, "by": "x"}, "by"),
+                     ({"levels": 1}, "range axis")):
         with pytest.raises(InputError, match=msg):
             parse_refine({**spec, "refine": bad})
     fine = fine_axes_spec(spec, parse_refine({**spec, "refine": {"axes": ["a.b"], "levels": 3}}))
@@ -205,3 +208,19 @@ def test_epd_plan_refuses_a_bad_refine_block_in_one_line(tmp_path):
                           str(tmp_path)], capture_output=True, text=True)
     assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
     assert "campaign t: refine.levels" in res.stderr and "1..8" in res.stderr
+
+
+def test_config_schema_takes_the_refine_block():
+    from snakemake.utils import validate
+
+    schema = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    for by in ("state", ["state", "tc_class"]):
+        spec = tiny_log_spec()
+        spec["refine"]["by"] = by
+        validate({**config, "campaigns": {"t": spec}}, schema=schema)
+    for bad in ({"levels": 0}, {"levels": 2, "by": "symbol"}, {"levels": 2, "depth": 3}, {"by": "state"}):
+        spec = tiny_log_spec()
+        spec["refine"] = bad
+        with pytest.raises(Exception, match="refine|levels|symbol|depth"):
+            validate({**config, "campaigns": {"t": spec}}, schema=schema)

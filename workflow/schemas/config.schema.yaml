@@ -178,7 +178,12 @@ $defs:
         properties:
           axes: {type: array, minItems: 1, items: {$ref: "#/$defs/scene_key"}, description: "range axes to refine (default: all)"}
           levels: {type: integer, minimum: 1, maximum: 8, description: bisections of the coarse step}
-          by: {enum: [state, tc_class], default: state, description: what must differ between neighbours}
+          by:
+            description: "what must differ between neighbours (a list: either)"
+            default: state
+            oneOf:
+              - {enum: [state, tc_class]}
+              - {type: array, minItems: 1, uniqueItems: true, items: {enum: [state, tc_class]}}
       figure:
         type: object
         additionalProperties: false

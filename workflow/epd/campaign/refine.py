@@ -5,7 +5,7 @@ A campaign of ``axes`` may carry a ``refine`` block (schema: workflow/schemas/co
     refine:
       axes: [suspension.mg_mM]   # the axes to refine (default: every axis); each a {start, stop, num, scale} range
       levels: 2                  # bisections of the coarse step: the finest grid has (num - 1) 2^levels + 1 values
-      by: state                  # state | tc_class: what must differ between neighbours
+      by: state                  # state | tc_class | [state, tc_class]: what must differ between neighbours
 
 The campaign's grid is the coarse grid. Refinement works in the index space of the *fine grid*, the grid of
 the same axes with ``num`` replaced by ``(num - 1) 2^levels + 1`` (log axes stay log: their midpoints bisect
@@ -16,8 +16,9 @@ Rule (:func:`refine_indices`, pure). Level 1 looks at neighbours along each refi
 s = 2^levels; level l at step 2^(levels - l + 1). Where both neighbours are decided (every replica
 analysed) and their classes differ, the midpoint is added; where one of them is not decided yet the pair is
 pending. A point's class is its majority ``state`` over replicas (``state_resolved``, as the table's), or the
-majority t_c class (simulated, else predicted: epd.campaign.tc); a tie is its own class (the tied labels
-joined by ``|``), which differs from both sides, so ties are refined around. ``undetermined`` is a class like
+majority t_c class (simulated, else predicted: epd.campaign.tc), or both (a list: neighbours differ when
+either differs, the diagram's symbol or its fill); a tie is its own class (the tied labels joined by ``|``),
+which differs from both sides, so ties are refined around. ``undetermined`` is a class like
 any other (we do not know that it equals its neighbour). New points lie on the lines of the coarse grid: the
 boundary is located where it crosses each coarse line, to the fine step (as the report's boundary table
 reads it, row by row); a boundary closed inside one coarse cell is missed, as by the coarse grid itself.
@@ -55,7 +56,7 @@ class RefineSpec:
 
     axes: tuple[str, ...]
     levels: int
-    by: str
+    by: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -94,8 +95,9 @@ def parse_refine(spec: dict) -> RefineSpec | None:
     if not isinstance(levels, int) or isinstance(levels, bool) or not 1 <= levels <= MAX_LEVELS:
         raise InputError("refine.levels", levels, f"an integer 1..{MAX_LEVELS} (bisections of the coarse step)")
     by = block.get("by", "state")
-    if by not in BY:
-        raise InputError("refine.by", by, " or ".join(BY))
+    by = tuple(by) if isinstance(by, list) else (by,)
+    if not by or any(b not in BY for b in by) or len(set(by)) != len(by):
+        raise InputError("refine.by", block.get("by"), f"{' or '.join(BY)}, or a list of them")
     return RefineSpec(axes, levels, by)
 
 
@@ -177,12 +179,13 @@ def _run_key(p: Point, seed: int) -> str:
     return f"seed{seed}_np{p.tasks}"
 
 
-def _labels(root: Path, campaign: Campaign, p: Point, by: str, cache: dict) -> list[str] | None:
-    """The class label of every replica of ``p``, or None while one is not analysed (or not completed)."""
+def _labels(root: Path, campaign: Campaign, p: Point, by: tuple[str, ...], cache: dict) -> dict | None:
+    """Per criterion of ``by`` the label of every replica of ``p``, or None while one is not analysed (or not
+    completed)."""
     from .table import analysis_file, check_run_is_current, run_folder, scene_file
     from .tc import tc_columns
 
-    out = []
+    out: dict[str, list[str]] = {b: [] for b in by}
     for seed in campaign.point_seeds(p):
         key = _run_key(p, seed)
         folder = run_folder(root, campaign.name, p.id, key)
@@ -195,10 +198,10 @@ def _labels(root: Path, campaign: Campaign, p: Point, by: str, cache: dict) -> l
         check_run_is_current(folder, run, scene_file(root, campaign.name, p.id, seed))
         ana = json.loads(ana_path.read_text())
         final = ana.get("final") or {}
-        if by == "state":
-            out.append(str(final.get("state_resolved", final.get("state"))))
-        else:
-            out.append(tc_columns(run, ana.get("t_c_s"), cache, p.id)["t_c_class"])
+        if "state" in by:
+            out["state"].append(str(final.get("state_resolved", final.get("state"))))
+        if "tc_class" in by:
+            out["tc_class"].append(tc_columns(run, ana.get("t_c_s"), cache, p.id)["t_c_class"])
     return out
 
 
@@ -212,7 +215,7 @@ def refine_campaign(campaign: Campaign, root: str | Path = ".", validate_scenes:
         raise InputError(f"campaign {campaign.name}: {exc.field}", exc.value, exc.allowed) from None
     if refine is None:
         n = len(campaign.points)
-        return RefinedCampaign(campaign, RefineSpec((), 0, "state"), Refinement(frozenset(), (), ()), n, n, n, 0)
+        return RefinedCampaign(campaign, RefineSpec((), 0, ("state",)), Refinement(frozenset(), (), ()), n, n, n, 0)
     fine_spec = {**campaign.spec, "axes": fine_axes_spec(campaign.spec, refine), "base_scene": str(campaign.base_path)}
     fine_spec.pop("refine")
     fine = load_campaign(campaign.name, fine_spec, validate_scenes=False)
@@ -230,7 +233,7 @@ def refine_campaign(campaign: Campaign, root: str | Path = ".", validate_scenes:
     while True:
         for idx in result.indices - seen:
             labels = _labels(root, campaign, by_index[idx], refine.by, cache)
-            classes[idx] = point_class(labels) if labels else None
+            classes[idx] = " & ".join(point_class(labels[b]) for b in refine.by) if labels else None
         seen |= result.indices
         nxt = refine_indices(shape, refined, refine.levels, classes)
         if nxt.indices == result.indices:
@@ -287,7 +290,8 @@ def format_refinement(r: RefinedCampaign, cpu_per_point_s: float | None = None) 
     ref = r.refinement
     now = len(ref.indices)
     bound = r.line_points - now
-    lines = [f"  refinement ({', '.join(r.refine.axes)}; {r.refine.levels} levels by {r.refine.by}): {now} points now "
+    lines = [f"  refinement ({', '.join(r.refine.axes)}; {r.refine.levels} levels by {' and '.join(r.refine.by)}): "
+             f"{now} points now "
              f"({r.coarse_points} coarse + {now - r.coarse_points} added; per level {list(ref.added)}), "
              f"{r.decided} decided; " + ("finished" if ref.finished else
                                          f"pairs waiting for runs per level {list(ref.pending)}")]
