@@ -52,23 +52,30 @@ def test_table_round_trip_and_summary_of_predicted_times(tmp_path):
 
 
 def test_validation_on_committed_summaries(tmp_path):
-    """epd.report.tc_validation on two committed points: the equilibrium closure at 0.2 mA/cm2 (coagulated at
-    0.19 s in both runs) and pH 4 at 0.2 mA/cm2 under the paper's closure (stable for 2 s, barrier past 60 s)."""
+    """epd.report.tc_validation on three committed points: the equilibrium closure at 0.2 mA/cm2 (coagulated at
+    0.19 s in both runs), pH 4 at 0.2 mA/cm2 under the paper's closure (stable for 2 s, barrier past 60 s) and
+    pH0 5.5 (coagulated at 0.16 s: later than the continuous chemistry, as its state bins say)."""
     import shutil
     from pathlib import Path
 
     from epd.report.tc_validation import format_validation, validate
 
     data = Path(__file__).resolve().parents[1] / "docs/reproduction/data/runs"
-    for camp, pid in (("closures", "p2216dd2679d8"), ("fig4c", "p14361bde74dd")):
+    for camp, pid in (("closures", "p2216dd2679d8"), ("fig4c", "p14361bde74dd"), ("fig4b", "p965a2a808fa8")):
         shutil.copytree(data / camp / pid, tmp_path / camp / pid)
     res = validate(tmp_path)
     f = res["figures"]
-    assert f["runs"] == 4 and f["runs_with_both"] == 2 and f["runs_not_coagulated"] == 2
-    assert f["not_coagulated_predicted_later"] == 2
+    assert f["runs"] == 6 and f["runs_with_both"] == 4 and f["runs_not_coagulated"] == 2
+    assert f["not_coagulated_predicted_later"] == 2 == f["not_coagulated_binned_later"]
+    # pH0 5.5: the continuous chemistry loses the barrier at 0.083 s, but the run's particles keep a 13 kT
+    # barrier in their second state bin until the zone enters the third, at 0.158 s: the simulated 0.156-0.159 s
+    (ph55,) = [p for p in res["points"] if p["campaign"] == "fig4b"]
+    assert ph55["predicted_s"] == pytest.approx(0.0833, rel=0.01)
+    assert ph55["binned_s"] == pytest.approx(0.158, rel=0.01)
+    assert all(r["simulated_s"] == pytest.approx(ph55["binned_s"], rel=0.03) for r in ph55["runs"])
     (eq,) = [p for p in res["points"] if p["campaign"] == "closures"]
     sims = [r["simulated_s"] for r in eq["runs"]]
     assert sims == pytest.approx([0.1921, 0.1897], abs=1e-3)
     assert eq["predicted_s"] == pytest.approx(0.203, rel=0.01)  # within 7 % of the simulated
-    assert all(0.9 < r < 1.1 for r in f["ratios_predicted_over_simulated"])
+    assert sorted(round(r, 2) for r in f["ratios_predicted_over_simulated"]) == [0.52, 0.54, 1.06, 1.07]
     assert "runs without a simulated t_c: predicted later than their duration 2, earlier 0" in format_validation(res)

@@ -80,3 +80,44 @@ def predict_tc(scene: Scene, horizon_s: float = HORIZON_S, x_zone_m: float | Non
     pot = pair_potential(model.pair_effects, ParticleState(radius, 0.0, model.bulk_kappa),
                          ParticleState(radius, 0.0, model.bulk_kappa), medium, h_cut).describe()
     return PredictedTc(t_c, float(horizon_s), x, BARRIER_MIN_KT, pot)
+
+
+def predict_tc_binned(scene: Scene, horizon_s: float = HORIZON_S, x_zone_m: float | None = None) -> float:
+    """t_c (s; +inf beyond ``horizon_s``) as the run's state bins see the chemistry (``numerics.state_bins``).
+
+    The run gives each particle the (zeta, kappa) of the pH bin it is in, not the continuous state; so its zone
+    loses the barrier when its pH (rising monotonically with t) enters the first bin whose felt landscape has
+    no effective barrier (the same 10 kT). That time, the brentq root in sqrt(t) of pH(x, t) = the bin's lower
+    edge, is what the simulation can at best show; the bins span the pH the run reaches within its duration,
+    so this is meant for times within it (validation), :func:`predict_tc` for beyond.
+    """
+    import math
+
+    from scipy.optimize import brentq
+
+    from .deck.model import _model_with_time_step
+    from .pair_potential import felt_landscape
+    from .physics.electrochem import local_state
+
+    model = _model_with_time_step(scene)
+    x = zone_distance_m(model.data) if x_zone_m is None else float(x_zone_m)
+    cond = model.conditions
+    edges = np.asarray(model.bin_edges, dtype=float)
+
+    def ph(t: float) -> float:
+        return float(local_state(cond, x, t).pH)
+
+    b0 = int(np.searchsorted(edges[1:-1], ph(0.0), side="right"))
+    s_max = math.sqrt(horizon_s)
+    for b in range(b0, len(model.bins)):
+        t = model.type_id(b, 1)
+        if felt_landscape(model.felt_pair(t, t), model.medium.kT).effective_barrier:
+            continue
+        if b == b0:
+            return 0.0
+        if ph(horizon_s) < edges[b]:
+            return math.inf
+        edge = float(edges[b])
+        s = brentq(lambda s, e=edge: ph(s * s) - e, 0.0, s_max, xtol=1e-9 * s_max)
+        return float(s * s)
+    return math.inf
