@@ -8,6 +8,8 @@ The Snakemake rules (workflow/rules/campaign.smk) only declare files and call in
   the per-point summary of replicas;
 - :mod:`epd.campaign.plan`: what a campaign's runs cost before they run and what is left of it
   (``epd plan``);
+- :mod:`epd.campaign.refine`: adaptive boundary refinement (``refine:``), points added between neighbours
+  that differ; :mod:`epd.campaign.tc`: the table's t_c columns (simulated, else predicted);
 - :mod:`epd.plotting.phase_diagram`: the Fig. 4 style diagram drawn from the table;
 - ``python -m epd.campaign table|figure|finish``: what the rules' shell commands call.
 """
