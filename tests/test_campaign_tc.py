@@ -79,3 +79,30 @@ def test_validation_on_committed_summaries(tmp_path):
     assert eq["predicted_s"] == pytest.approx(0.203, rel=0.01)  # within 7 % of the simulated
     assert sorted(round(r, 2) for r in f["ratios_predicted_over_simulated"]) == [0.52, 0.54, 1.06, 1.07]
     assert "runs without a simulated t_c: predicted later than their duration 2, earlier 0" in format_validation(res)
+
+
+def test_predictions_are_stored_by_what_decided_them(tmp_path, monkeypatch):
+    import json
+
+    import epd.predicted_tc as ptc
+    from epd.campaign.tc import predicted_for_run, prediction_key
+
+    run = run_of(0.8)
+    first = predicted_for_run(run, {}, "p1", tmp_path)
+    stored = json.loads((tmp_path / "p1.json").read_text())
+    assert stored == {"key": prediction_key(run["scene"]), "t_c_s": pytest.approx(first, rel=1e-12)}
+    # another seed is the same chemistry: read back, not recomputed
+    seeded = {"scene": {**run["scene"], "numerics": {**run["scene"]["numerics"], "seed": 7}}}
+
+    def refuse(*a, **k):
+        raise AssertionError("recomputed")
+
+    monkeypatch.setattr(ptc, "predict_tc", refuse)
+    assert predicted_for_run(seeded, {}, "p1", tmp_path) == first
+    # a file whose key is not this scene's is not used
+    other = run_of(1.3)
+    with pytest.raises(AssertionError, match="recomputed"):
+        predicted_for_run(other, {}, "p1", tmp_path)
+    monkeypatch.undo()
+    assert predicted_for_run(other, {}, "p1", tmp_path) < first
+    assert json.loads((tmp_path / "p1.json").read_text())["key"] == prediction_key(other["scene"])

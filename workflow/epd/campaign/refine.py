@@ -201,7 +201,8 @@ def _labels(root: Path, campaign: Campaign, p: Point, by: tuple[str, ...], cache
         if "state" in by:
             out["state"].append(str(final.get("state_resolved", final.get("state"))))
         if "tc_class" in by:
-            out["tc_class"].append(tc_columns(run, ana.get("t_c_s"), cache, p.id)["t_c_class"])
+            store = root / "results" / "campaigns" / campaign.name / "predicted_tc"
+            out["tc_class"].append(tc_columns(run, ana.get("t_c_s"), cache, p.id, store)["t_c_class"])
     return out
 
 

@@ -173,7 +173,8 @@ def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
             label = {"label": p["label"]} if "label" in p else {}
             row = {"point": p["id"], **label, **{k: p["axes"].get(k) for k in manifest["axes"]}, "seed": seed,
                    "mpi_ranks": run.get("mpi_ranks"), "state": final.get("state_resolved", final.get("state")),
-                   **tc_columns(run, _num(ana.get("t_c_s")), predicted, p["id"]),
+                   **tc_columns(run, _num(ana.get("t_c_s")), predicted, p["id"],
+                                root / "results" / "campaigns" / manifest["campaign"] / "predicted_tc"),
                    "packing_density": _num(final.get("packing_density")),
                    "psi6": _num(final.get("psi6")), "deposit_count": final.get("deposit_count"),
                    "simulated_time_s": run.get("simulated_time_s"), "wall_time_s": run.get("wall_time_s"),
