@@ -66,6 +66,9 @@ def test_refinement_adds_only_boundary_points_and_stops_at_the_level_limit(tmp_p
     # every t_c predicted (2 ms runs do not coagulate), the classes that drove the refinement
     cls = {r["process.current_density_mA_cm2"]: r["t_c_class"] for r in rows}
     assert all(r["t_c_source"] == "predicted" for r in rows)
+    # each point's prediction is stored once, under its key (epd.campaign.tc)
+    stored = sorted(p.stem for p in (tmp_path / "results/campaigns/refine/predicted_tc").glob("p*.json"))
+    assert stored == sorted(r["point"] for r in rows)
     assert cls == {0.2: "t_c > 30 s", 0.4: "t_c > 30 s", 0.6: "t_c < 30 s", 0.8: "t_c < 10 s", 1.0: "t_c < 10 s",
                    1.8: "t_c < 10 s"}
     # epd plan says where it stands
