@@ -32,7 +32,8 @@ position (``1``, ``2``, ...). ``mpi_points`` then names points by override keys 
 
 A point is one combination of axis values (or one entry of ``points``); its id is ``p`` + 12 hex digits of the SHA-256 of
 the canonical JSON of its scene (the base scene's YAML content with the overrides applied, without
-name, description and seed). Editing the base scene or an override changes every id (all points
+name, description and seed) and of the content of every file the scene reads (a zeta CSV: its bytes,
+not its path). Editing the base scene, an override or a file it reads changes every id (all points
 rerun); editing one axis value adds new ids for the new values only. Comments in the base scene
 change nothing.
 
@@ -243,8 +244,18 @@ def set_key(d: dict, dotted: str, value) -> None:
 
 
 def point_id(scene: dict) -> str:
-    """``p`` + 12 hex digits of the SHA-256 of the canonical JSON of a point scene (name/description ignored)."""
+    """``p`` + 12 hex digits of the SHA-256 of the canonical JSON of a point scene (name/description ignored),
+    where a file the scene names (:func:`epd.content.input_files`) stands as the SHA-256 of its bytes, not its
+    path: a changed zeta CSV is a new point, the same CSV elsewhere the same point (a scene that names no file
+    keeps the id it had before files entered the id)."""
+    from ..content import input_hashes
+
     body = {k: v for k, v in scene.items() if k not in ("name", "description")}
+    files = input_hashes(scene)
+    if files:
+        body = copy.deepcopy(body)
+        for key, v in files.items():
+            set_key(body, key, {"sha256": v["sha256"]})
     return "p" + hashlib.sha256(canonical_json(body).encode()).hexdigest()[:12]
 
 

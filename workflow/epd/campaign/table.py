@@ -19,6 +19,7 @@ import shutil
 from collections import Counter
 from pathlib import Path
 
+from ..content import input_difference, input_files
 from ..contract import RUN_JSON
 from ..errors import InputError, UserError, short
 from ..provenance import git_state
@@ -112,13 +113,43 @@ def first_scene_difference(recorded, now, ignore=()) -> str | None:
     return f"{key} was {short(old)}, resolves to {short(new)} now{more}"
 
 
+def deck_difference(run: dict, scene) -> str | None:
+    """Why the deck a run ran (its run.json, or a kept summary's ``run``) is not the deck ``scene`` (a
+    :class:`epd.scene.Scene`) builds now, or None. A run that records ``deck_sha256`` is compared by it (the
+    deck's text and tables without comments: time step, steps, table values, every numerics value the deck
+    states); an older one by what it records of its deck, the time step ``dt_s`` and the steps ``n_steps``
+    (:func:`epd.deck.time_step_plan`, no tables built). A deck that is refused now is a difference too.
+    """
+    from ..deck import build_deck, time_step_plan
+
+    old_dt, old_n = run.get("dt_s"), run.get("n_steps")
+    try:
+        if run.get("deck_sha256"):
+            deck = build_deck(scene)
+            dt_s, n_steps, sha = float(deck.dt_s), int(deck.n_steps), deck.sha256
+        else:
+            (dt_s, n_steps), sha = time_step_plan(scene), None
+    except (UserError, ValueError, OSError) as exc:  # InputError is a ValueError
+        return f"its deck is refused now ({' '.join(str(exc).split())[:200]})"
+    if old_dt is not None and not math.isclose(float(old_dt), dt_s, rel_tol=1e-9):
+        return f"dt_s was {float(old_dt):.6g} s ({old_n} steps), the deck built now has {dt_s:.6g} s ({n_steps} steps)"
+    if old_n is not None and int(old_n) != n_steps:
+        return f"n_steps was {old_n}, the deck built now has {n_steps}"
+    if sha is not None and sha != run["deck_sha256"]:
+        return (f"its deck (in.lammps and its tables, comments aside) differs from the one built now "
+                f"(deck_sha256 {run['deck_sha256'][:12]}, now {sha[:12]})")
+    return None
+
+
 def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
     """Refuse (UserError) a run whose physics is not what its point scene asks for now.
 
     A point's id hashes its scene as written, and a preset is written by name; so when a preset's
     values (or a schema default) change, the point keeps its id and its old run would silently stand
     for the new setting. The scene the run resolved (``run.json`` ``scene``) is compared with what the
-    installed epd resolves the point scene to now; the message names the first differing key.
+    installed epd resolves the point scene to now; the message names the first differing key. Then the
+    files the run read (``inputs``: their sha256, :func:`epd.content.input_difference`) and the deck it ran
+    (:func:`deck_difference`) are compared with what the point scene reads and builds now.
     """
     import yaml
 
@@ -127,8 +158,10 @@ def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
     recorded = run.get("scene")
     if recorded is None or not scene_path.is_file():
         return  # nothing to compare against (a run folder made outside a campaign)
-    now = scene_from_dict(yaml.safe_load(scene_path.read_text()), base_dir=scene_path.parent).to_dict()
-    diff = scene_differences(recorded, now)
+    scene_now = scene_from_dict(yaml.safe_load(scene_path.read_text()), base_dir=scene_path.parent)
+    now = scene_now.to_dict()
+    files = input_files(now)  # compared by content below, not by path
+    diff = [d for d in scene_differences(recorded, now) if d[0] not in files]
     if diff:
         key, old, new = diff[0]
         more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
@@ -138,6 +171,10 @@ def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
         raise UserError(f"run {folder} was made with {key} = {short(old)}, but its scene {scene_path} now resolves "
                         f"it to {short(new)}{more} ({why} since the run); its outcomes belong to the old value: "
                         f"rerun it (delete the run folder, or snakemake --forcerun campaign_scene)")
+    why = input_difference(run.get("inputs"), now) or deck_difference(run, scene_now)
+    if why:
+        raise UserError(f"run {folder} no longer stands for its scene {scene_path}: {why}; its outcomes belong to "
+                        f"what it ran: rerun it (delete the run folder, or snakemake --forcerun campaign_scene)")
 
 
 def tc_class(t_c_s) -> str:

@@ -54,6 +54,13 @@ class Deck:
             ["# the run driver (epd run) runs the same steps in chunks, writing restart/restart.<step>.bin",
              "run ${n_steps}", ""])
 
+    @property
+    def sha256(self) -> str:
+        """SHA-256 of the deck as LAMMPS runs it: its text and files without comments (epd.content.deck_sha256)."""
+        from ..content import deck_sha256
+
+        return deck_sha256(self.text(), self.files)
+
     def resume_setup(self, restart_file: str) -> str:
         """Commands that continue from ``restart_file`` (read_restart + everything a restart does not store)."""
         m = re.search(r"(\d+)", Path(restart_file).name)

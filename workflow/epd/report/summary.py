@@ -19,7 +19,7 @@ from ..contract import RUN_JSON
 
 RUN_KEYS = ("run_id", "status", "seed", "dimension", "natoms", "dt_s", "dt_limit_s", "n_steps", "steps",
             "simulated_time_s", "wall_time_s", "atom_steps_per_s", "mpi_ranks", "scene_name", "scene_sha256",
-            "epd_version", "lammps_version", "scene")
+            "epd_version", "lammps_version", "scene", "inputs", "deck_sha256")
 FINAL_KEYS = ("state", "state_resolved", "state_source", "deposit_state", "time_s", "n_particles", "deposit_count", "packing_density", "local_density_mean", "psi6",
               "q6", "order_local_mean", "coordination_mean", "f_primary", "f_secondary", "f_bound", "n_zone",
               "n_clusters", "largest_cluster", "front_mean_m", "front_roughness_m")
@@ -93,13 +93,24 @@ def load_summaries(data_dir: str | Path) -> dict[str, dict]:
     return out
 
 
-def stale_summary(summary: dict, scene_now: dict) -> str | None:
+def stale_summary(summary: dict, scene_now) -> str | None:
     """Why a kept summary no longer stands for its run's point, or None: the first key where the scene it ran
-    (``run.scene``) differs from ``scene_now`` (the point's run scene as the installed epd resolves it)."""
-    from ..campaign.table import first_scene_difference
+    (``run.scene``) differs from ``scene_now`` (the point's run scene as the installed epd resolves it, a
+    :class:`epd.scene.Scene`), else a file it read whose content changed, else a deck that differs from the one
+    the point builds now (:func:`epd.campaign.table.deck_difference`: its deck_sha256, or for a summary made
+    before deck hashes were recorded its time step and steps)."""
+    from ..campaign.table import deck_difference, first_scene_difference
+    from ..content import input_difference, input_files
 
-    recorded = (summary.get("run") or {}).get("scene")
-    return None if recorded is None else first_scene_difference(recorded, scene_now)
+    run = summary.get("run") or {}
+    recorded = run.get("scene")
+    if recorded is None:
+        return None
+    now = scene_now.to_dict()
+    why = first_scene_difference(recorded, now, ignore=tuple(input_files(now)))  # files: by content, below
+    if why is None and "inputs" in run:
+        why = input_difference(run.get("inputs"), now)
+    return why or deck_difference(run, scene_now)
 
 
 def supersede_stale_summaries(campaigns: dict, data_dir: str | Path, dry_run: bool = False) -> list[str]:
@@ -107,8 +118,9 @@ def supersede_stale_summaries(campaigns: dict, data_dir: str | Path, dry_run: bo
     its point, so that its run is made again; returns one line per summary moved.
 
     A report is built from the summaries it keeps (committed with the page), not from run folders. A point's id
-    hashes its scene as written and names its preset, so when a preset's values or a schema default change,
-    the point keeps its id and the kept summary would silently stand for the new setting. Such a summary
+    hashes its scene as written and names its preset, so when a preset's values, a schema default or the code
+    that resolves the deck (its time step, steps, tables) change, the point keeps its id and the kept summary
+    would silently stand for the new setting (:func:`stale_summary` says why it no longer does). Such a summary
     moves to ``<data_dir>/superseded/<c>/<point>/<key>.json`` with the reason beside it (never deleted).
     ``campaigns``: name -> :class:`epd.campaign.spec.Campaign`; ``dry_run``: only say what would move.
     """
@@ -122,7 +134,7 @@ def supersede_stale_summaries(campaigns: dict, data_dir: str | Path, dry_run: bo
             if not path.is_file():
                 continue
             check = r.point.run_scene(r.seed)
-            now = scene_from_dict(check, base_dir=camp.base_path.parent).to_dict()
+            now = scene_from_dict(check, base_dir=camp.base_path.parent)
             why = stale_summary(json.loads(path.read_text()), now)
             if why is None:
                 continue

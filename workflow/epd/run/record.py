@@ -2,7 +2,9 @@
 
 Keys: ``status`` (running, completed, failed, interrupted), ``run_id``, ``steps`` / ``n_steps``,
 ``simulated_time_s``, ``wall_time_s``, ``atom_steps_per_s``, ``mpi_ranks`` (ranks actually used),
-scene (name, sha256, content), versions, ``interaction``, output intervals, ``dt_limit_s``, deck
+scene (name, sha256, content), ``inputs`` (the files the scene reads: path and sha256), ``deck_sha256``
+(the deck without comments, epd.content), ``file_sha256`` (name -> sha256 of every file the deck wrote into the
+folder, in.lammps included; ``--resume`` refuses a folder where one differs), versions, ``interaction``, output intervals, ``dt_limit_s``, deck
 ``warnings``, ``table_report``, ``segments`` (one per ``epd run`` / ``--resume``), ``last_restart``,
 ``restarts`` (name -> step, bytes, sha256, recorded when written), ``files`` (the deck's files),
 ``lammps_warnings`` (count and the distinct messages of log.lammps), ``error`` / ``failed_at_step``,
@@ -28,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
+from ..content import input_hashes
 from ..contract import LOG_FILE, RESTART_DIR
 
 MAX_WARNING_KINDS = 20
@@ -131,6 +134,9 @@ def base_json(driver, old: dict) -> dict:
         "scene_name": driver.name,
         "scene_sha256": scene.sha256,
         "scene": scene.to_dict(),
+        "inputs": input_hashes(scene.data),
+        "deck_sha256": deck.sha256,
+        "file_sha256": dict(old.get("file_sha256") or {}),
         **versions(),
         "lammps_version": str(driver.lmp.version()),
         "interaction": dict(deck.interaction) or None,
