@@ -1,6 +1,7 @@
-"""Tables cached by content (epd.tables.TableCache): a second build is served from the cache byte for byte,
-a changed parameter misses it, concurrent writers leave whole entries; the column formatter writes the bytes
-of per-value ``%.17g`` / ``%.16g`` formatting."""
+"""Tables cached by content (epd.table_cache.TableCache): a second build is served from the cache byte for byte,
+a changed parameter misses it, concurrent writers leave whole entries, a damaged entry is named and rebuilt,
+``cache clear`` deletes exactly the entries; the column formatter writes the bytes of per-value ``%.17g`` /
+``%.16g`` formatting."""
 
 from concurrent.futures import ProcessPoolExecutor
 
@@ -164,10 +165,115 @@ def test_epd_cache_info_and_clear_through_the_cli(tmp_path):
     assert out.stdout.splitlines() == [f"folder: {tables}",
                                        f"entries: {n}, {mb:.1f} MB of 500 MB (EPD_CACHE_MAX_MB; least recently used "
                                        "evicted on write)"]
+    sub = next(p for p in tables.iterdir() if p.is_dir())
+    writing = sub / ".tmp-abc.npz"  # another writer's entry in progress: not clear's to delete
+    writing.write_bytes(b"half")
+    lookalike = sub / f"{'e' * 64}.json"  # named like an entry, not written by epd
+    lookalike.write_text("{}")
     out = epd("cache", "clear")
     assert out.returncode == 0 and out.stdout.strip() == f"{tables}: removed {n} entries, {mb:.1f} MB"
-    assert [p for p in tables.rglob("*") if p.is_file()] == [foreign]
+    assert sorted(p for p in tables.rglob("*") if p.is_file()) == sorted([foreign, writing, lookalike])
+    for p in (writing, lookalike):
+        p.unlink()
     assert "entries: 0, 0.0 MB" in epd("cache", "info").stdout
     bad = epd("cache", "info", EPD_CACHE_MAX_MB="-3")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "EPD_CACHE_MAX_MB" in bad.stderr
     assert epd("cache", "info", **{CACHE_ENV: "off"}).stdout.startswith("table cache off")
+
+
+def _damage_json_digit(path):
+    """Change one digit of a JSON entry's payload (the N search: a table at another N would follow)."""
+    data = bytearray(path.read_bytes())
+    i = next(i for i in range(len(data) - 1, 0, -1) if chr(data[i]).isdigit())
+    data[i] = ord("1") if data[i] != ord("1") else ord("2")
+    path.write_bytes(bytes(data))
+
+
+def _flip_byte(path):
+    data = bytearray(path.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    path.write_bytes(bytes(data))
+
+
+def _truncate(path):
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+
+
+@pytest.mark.parametrize("ext, damage", [("json", _damage_json_digit), ("npz", _flip_byte), ("npz", _truncate)])
+def test_a_damaged_entry_is_named_never_used_and_rebuilt(tmp_path, monkeypatch, capfd, ext, damage):
+    """A changed digit in the JSON entry, a flipped byte or a truncation of an .npz: the checksum refuses the
+    entry (one warning line naming it), the deck is byte-identical to one built without a cache, the entry is
+    written again (the next build hits it)."""
+    monkeypatch.setenv(CACHE_ENV, "off")
+    reference = deck_from("two_particles")
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path))
+    deck_from("two_particles")
+    entries = sorted((tmp_path / "tables").rglob(f"*.{ext}"))
+    assert entries
+    victim = entries[0]
+    damage(victim)
+    capfd.readouterr()
+    again = deck_from("two_particles")
+    err = capfd.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"epd: warning: table cache entry {victim} is damaged ("), err
+    assert err[0].endswith("not used, rebuilt")
+    c = again._model.table_cache
+    assert c.damaged == 1 and c.misses >= 1
+    assert again.files == reference.files and again.text() == reference.text()
+    third = deck_from("two_particles")  # rewritten whole: a hit, no warning
+    assert third._model.table_cache.damaged == 0 and third._model.table_cache.misses == 0
+    assert capfd.readouterr().err == ""
+
+
+def test_epd_cache_dir_naming_a_file_is_one_line(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    f = tmp_path / "not_a_folder"
+    f.write_text("x")
+    for args in (["cache", "info"], ["deck", "two_particles", "-o", str(tmp_path / "d")]):
+        out = subprocess.run([sys.executable, "-m", "epd.cli", *args], capture_output=True, text=True,
+                             env={**os.environ, CACHE_ENV: str(f)})
+        assert out.returncode == 2, out.stderr
+        lines = out.stderr.strip().splitlines()
+        assert len(lines) == 1 and CACHE_ENV in lines[0] and f"{f} is a file" in lines[0], out.stderr
+
+
+def test_cache_clear_of_a_read_only_cache_says_what_it_could_not_delete(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    from epd.table_cache import TableCache
+
+    mnt = tmp_path / "ro"
+    mnt.mkdir()
+    root = os.geteuid() == 0  # root deletes from a folder without write permission: a read-only mount then
+    if root and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(mnt)],
+                               capture_output=True, check=False).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here (needs root)")
+    try:
+        cache = TableCache(mnt / "tables")
+        for i in range(3):
+            cache.put_json(_entry_key(i), {"i": i})
+        subs = [p for p in (mnt / "tables").iterdir() if p.is_dir()]
+        if root:
+            subprocess.run(["mount", "-o", "remount,ro", str(mnt)], check=True)
+        else:
+            for p in subs:
+                p.chmod(0o500)
+        out = subprocess.run([sys.executable, "-m", "epd.cli", "cache", "clear"], capture_output=True, text=True,
+                             env={**os.environ, CACHE_ENV: str(mnt)})
+        assert out.returncode == 2 and out.stdout == "", out.stdout + out.stderr
+        lines = out.stderr.strip().splitlines()
+        assert len(lines) == 1, out.stderr
+        assert "removed 0 entries, 0.0 MB; could not delete 3 entries (first: " in lines[0]
+        assert str(mnt / "tables") in lines[0] and "read-only" in lines[0].lower()
+        assert len(cache.entries()) == 3
+    finally:
+        if root:
+            subprocess.run(["umount", "-l", str(mnt)], check=False)
+        else:
+            for p in subs:
+                p.chmod(0o700)

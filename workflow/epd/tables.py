@@ -28,30 +28,34 @@ same search for N, near/far split and error measure serve both.
 Units: the functions passed in and the numbers written are in whatever units the caller
 uses (the deck converts to LAMMPS ``micro`` units before calling).
 
-Cache. When every spec carries a ``key`` (what its functions depend on) and a :class:`TableCache` is
-given, the N search and each table (values and formatted knot lines) are looked up by a SHA-256 of
-everything that determines them (key, range, floor, kink, spacing, N, tolerance, and the epd version
-and source) before they are built, and stored after: a campaign builds each distinct table once.
+Cache. When every spec carries a ``key`` (what its functions depend on) and a
+:class:`epd.table_cache.TableCache` is given, the N search and each table (values and formatted knot
+lines) are looked up by a SHA-256 of everything that determines them (key, range, floor, kink, spacing,
+N, tolerance, and the epd version and source) before they are built, and stored after: a campaign builds
+each distinct table once. The cache itself (folder, size cap, verified entries) is epd.table_cache.
 """
 
 from __future__ import annotations
 
-import contextlib
-import functools
-import hashlib
-import json
-import math
-import os
-import re
-import tempfile
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError
+
+# the disk cache lives in epd.table_cache (its names stay importable from here)
+from .table_cache import (  # noqa: F401
+    CACHE_ENV,
+    CACHE_MAX_ENV,
+    CACHE_MAX_MB_DEFAULT,
+    TableCache,
+    cache_key,
+    cache_max_bytes,
+    code_fingerprint,
+    default_table_cache,
+    table_cache_folder,
+)
 
 ForceFn = Callable[[np.ndarray], np.ndarray]
 
@@ -297,7 +301,7 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
     if cache is not None and not all(s.key for s in specs):
         cache = None
     descs = [_spec_description(s, fl) for s, fl in zip(specs, floors, strict=True)]
-    search_key = _digest(["search", descs, rel_tol, n_min, n_max, n_levels]) if cache else ""
+    search_key = cache_key(["search", descs, rel_tol, n_min, n_max, n_levels]) if cache else ""
     n_cached = cache.get_json(search_key) if cache else None
     if n_cached is not None:
         n_level = [int(n) for n in n_cached["n_level"]]
@@ -356,15 +360,41 @@ def _cached_table(cache: TableCache | None, spec: PairSpec, desc, floor: float, 
     """The table of ``spec`` at ``n_level`` points: from the cache when it holds it, else built (and stored)."""
     if cache is None:
         return _build_table(spec, floor, n_level, parts)
-    key = _digest(["table", desc, list(n_level)])
-    hit = cache.get_table(key, spec)
+    key = cache_key(["table", desc, list(n_level)])
+    hit = _table_from_arrays(cache.get_arrays(key), spec)
     if hit is not None:
         return hit
     table = _build_table(spec, floor, n_level, parts)
     table = PairTable(table.keyword, tuple(_with_rows(s) for s in table.segments), table.max_rel_force_error,
                       table.force_floor, table.r_split)
-    cache.put_table(key, table)
+    cache.put_arrays(key, _table_arrays(table))
     return table
+
+
+def _table_arrays(table: PairTable) -> dict[str, np.ndarray]:
+    """A table as the arrays of its cache entry (values and formatted knot lines of every segment)."""
+    arrays: dict[str, np.ndarray] = {"levels": np.array(len(table.segments)),
+                                     "error": np.array(table.max_rel_force_error),
+                                     "floor": np.array(table.force_floor)}
+    for i, s in enumerate(table.segments):
+        arrays.update({f"r_inner{i}": np.array(s.r_inner), f"r_cut{i}": np.array(s.r_cut), f"n{i}": np.array(s.n),
+                       f"energy{i}": s.energy, f"force{i}": s.force,
+                       f"rows{i}": np.frombuffer(segment_rows(s).encode(), dtype=np.uint8)})
+    return arrays
+
+
+def _table_from_arrays(z: dict[str, np.ndarray] | None, spec: PairSpec) -> PairTable | None:
+    """The table of a (verified) cache entry, or None when there is none or it is not one of a table."""
+    if z is None:
+        return None
+    try:
+        segs = tuple(TableSegment(float(z[f"r_inner{i}"]), float(z[f"r_cut{i}"]), int(z[f"n{i}"]),
+                                  np.array(z[f"energy{i}"]), np.array(z[f"force{i}"]), spec.spacing,
+                                  z[f"rows{i}"].tobytes().decode())
+                     for i in range(int(z["levels"])))
+        return PairTable(spec.keyword, segs, float(z["error"]), float(z["floor"]), spec.r_split)
+    except (KeyError, ValueError, TypeError):
+        return None
 
 
 #: how the knot lines of each spacing are written: pair tables %.17g (LAMMPS reads back exactly the doubles that
@@ -409,220 +439,8 @@ def table_file_text(tables: Sequence[PairTable], level: int, header: str = "") -
     return "\n".join(out) + body
 
 
-# ---------------------------------------------------------------------------------------------
-# content-addressed cache of tables
-
-
-#: environment variable naming the epd cache folder (tables go to <it>/tables); "off" disables the cache
-CACHE_ENV = "EPD_CACHE_DIR"
-
-
-@functools.lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """SHA-256 of the epd version and of every module of the package: a cached table is never served to other code."""
-    from . import __version__
-
-    h = hashlib.sha256(__version__.encode())
-    root = Path(__file__).resolve().parent
-    for p in sorted(root.rglob("*.py")):
-        h.update(str(p.relative_to(root)).encode())
-        h.update(p.read_bytes())
-    return h.hexdigest()
-
-
-def _digest(obj) -> str:
-    text = json.dumps([code_fingerprint(), obj], sort_keys=True, default=repr)
-    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _spec_description(spec: PairSpec, floor: float) -> list:
     """Everything that determines a spec's table except its keyword and N (floats round-trip exact in JSON)."""
     return [spec.key, spec.r_inner, spec.r_cut, spec.r_split, floor, spec.r_kink, spec.spacing, CONSISTENCY_MAX_REL]
-
-
-#: environment variable capping the cache's size (MB, default CACHE_MAX_MB_DEFAULT; least recently used evicted)
-CACHE_MAX_ENV = "EPD_CACHE_MAX_MB"
-CACHE_MAX_MB_DEFAULT = 1000.0
-_ENTRY = re.compile(r"[0-9a-f]{64}\.(npz|json)")
-_STALE_TMP_S = 3600.0  # a temporary file this old is a writer's leftover (killed mid-write), not one in progress
-
-
-def cache_max_bytes() -> int:
-    """The size cap from ``EPD_CACHE_MAX_MB`` (a number >= 0; 0 keeps nothing), in bytes."""
-    env = os.environ.get(CACHE_MAX_ENV)
-    if env is None or not env.strip():
-        return int(CACHE_MAX_MB_DEFAULT * 2**20)
-    try:
-        mb = float(env)
-    except ValueError:
-        mb = math.nan
-    if not (math.isfinite(mb) and mb >= 0):
-        raise InputError(CACHE_MAX_ENV, env, "a size in MB >= 0 (e.g. 1000)")
-    return int(mb * 2**20)
-
-
-def table_cache_folder() -> Path | None:
-    """``$EPD_CACHE_DIR/tables`` or ``~/.cache/epd/tables``; None when EPD_CACHE_DIR=off."""
-    env = os.environ.get(CACHE_ENV)
-    if env is not None and env.strip().lower() in ("", "off", "none", "0"):
-        return None
-    root = Path(env).expanduser() if env else Path.home() / ".cache" / "epd"
-    return root / "tables"
-
-
-def default_table_cache() -> TableCache | None:
-    """The user's table cache (``table_cache_folder``, capped by ``EPD_CACHE_MAX_MB``); None when it is off."""
-    folder = table_cache_folder()
-    return None if folder is None else TableCache(folder, max_bytes=cache_max_bytes())
-
-
-class TableCache:
-    """Tables by content (SHA-256 of everything that determines them, see ``tabulate_pairs``) in one folder.
-
-    Safe under concurrent writers: an entry is written to a temporary file in the folder and renamed into
-    place, so a reader sees a whole entry or none. An unreadable entry counts as a miss; a folder that cannot be
-    written only costs the caching (counted in ``write_errors``).
-
-    Size: at most ``max_bytes`` (None: unbounded). A hit touches the entry's mtime, so mtime orders entries by
-    last use; a write that takes the folder over the cap evicts the least recently used entries (never the one
-    just written) down to 90 % of it. Only files named like entries (and writers' temporary files older than an
-    hour) are ever deleted, whatever folder EPD_CACHE_DIR names.
-    """
-
-    def __init__(self, folder, max_bytes: int | None = None):
-        self.folder = Path(folder)
-        self.max_bytes = max_bytes
-        self.hits = 0
-        self.misses = 0
-        self.write_errors = 0
-        self.evicted = 0
-        self._size: int | None = None  # bytes in the folder: scanned at the first write, then counted
-
-    def entries(self) -> list[tuple[Path, int, float]]:
-        """(path, bytes, mtime) of every entry, least recently used first."""
-        out = []
-        with contextlib.suppress(OSError):
-            for sub in os.scandir(self.folder):
-                if not (sub.is_dir(follow_symlinks=False) and len(sub.name) == 2):
-                    continue
-                with contextlib.suppress(OSError):
-                    for e in os.scandir(sub.path):
-                        if _ENTRY.fullmatch(e.name) and e.is_file(follow_symlinks=False):
-                            with contextlib.suppress(OSError):
-                                st = e.stat(follow_symlinks=False)
-                                out.append((Path(e.path), st.st_size, st.st_mtime))
-        return sorted(out, key=lambda t: t[2])
-
-    def clear(self) -> tuple[int, int]:
-        """Delete every entry (and writers' stale temporary files, and the emptied subfolders): (files, bytes)."""
-        n = size = 0
-        for path, nbytes, _ in self.entries():
-            with contextlib.suppress(OSError):
-                path.unlink()
-                n, size = n + 1, size + nbytes
-        self._remove_stale_tmp(0.0)
-        with contextlib.suppress(OSError):
-            for sub in os.scandir(self.folder):
-                if sub.is_dir(follow_symlinks=False) and len(sub.name) == 2:
-                    with contextlib.suppress(OSError):
-                        os.rmdir(sub.path)  # only if empty
-        self._size = 0
-        return n, size
-
-    def _remove_stale_tmp(self, age_s: float) -> None:
-        now = time.time()
-        for tmp in self.folder.glob("??/.tmp-*"):
-            with contextlib.suppress(OSError):
-                if now - tmp.stat().st_mtime >= age_s:
-                    tmp.unlink()
-
-    def _touch(self, path: Path) -> None:
-        with contextlib.suppress(OSError):
-            os.utime(path)
-
-    def _enforce_cap(self, written: Path, nbytes: int) -> None:
-        if self.max_bytes is None:
-            return
-        if self._size is None:
-            self._size = sum(b for _, b, _ in self.entries())
-        else:
-            self._size += nbytes
-        if self._size <= self.max_bytes:
-            return
-        entries = self.entries()  # rescan: other processes write here too
-        total = sum(b for _, b, _ in entries)
-        goal = int(0.9 * self.max_bytes)
-        for path, b, _ in entries:
-            if total <= goal:
-                break
-            if path == written:
-                continue
-            with contextlib.suppress(OSError):
-                path.unlink()
-                self.evicted += 1
-            total -= b
-        self._remove_stale_tmp(_STALE_TMP_S)
-        self._size = total
-
-    def _path(self, key: str, ext: str) -> Path:
-        return self.folder / key[:2] / f"{key}.{ext}"
-
-    def _write(self, path: Path, data: bytes) -> None:
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=path.suffix)
-            try:
-                with os.fdopen(fd, "wb") as fh:
-                    fh.write(data)
-                os.replace(tmp, path)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
-        except OSError:
-            self.write_errors += 1
-            return
-        self._enforce_cap(path, len(data))
-
-    def get_json(self, key: str):
-        try:
-            path = self._path(key, "json")
-            out = json.loads(path.read_text())
-        except (OSError, ValueError):
-            self.misses += 1
-            return None
-        self.hits += 1
-        self._touch(path)
-        return out
-
-    def put_json(self, key: str, obj) -> None:
-        self._write(self._path(key, "json"), json.dumps(obj).encode())
-
-    def get_table(self, key: str, spec: PairSpec) -> PairTable | None:
-        path = self._path(key, "npz")
-        try:
-            with np.load(path) as z:
-                segs = tuple(TableSegment(float(z[f"r_inner{i}"]), float(z[f"r_cut{i}"]), int(z[f"n{i}"]),
-                                          np.array(z[f"energy{i}"]), np.array(z[f"force{i}"]), spec.spacing,
-                                          z[f"rows{i}"].tobytes().decode())
-                             for i in range(int(z["levels"])))
-                table = PairTable(spec.keyword, segs, float(z["error"]), float(z["floor"]), spec.r_split)
-        except (OSError, ValueError, KeyError):
-            self.misses += 1
-            return None
-        self.hits += 1
-        self._touch(path)
-        return table
-
-    def put_table(self, key: str, table: PairTable) -> None:
-        import io
-
-        arrays: dict[str, np.ndarray] = {"levels": np.array(len(table.segments)),
-                                         "error": np.array(table.max_rel_force_error),
-                                         "floor": np.array(table.force_floor)}
-        for i, s in enumerate(table.segments):
-            arrays.update({f"r_inner{i}": np.array(s.r_inner), f"r_cut{i}": np.array(s.r_cut), f"n{i}": np.array(s.n),
-                           f"energy{i}": s.energy, f"force{i}": s.force,
-                           f"rows{i}": np.frombuffer(segment_rows(s).encode(), dtype=np.uint8)})
-        buf = io.BytesIO()
-        np.savez(buf, **arrays)  # type: ignore[arg-type]  # numpy stubs type **kwds as allow_pickle
-        self._write(self._path(key, "npz"), buf.getvalue())

@@ -2,8 +2,9 @@
 
 Deck builds keep every distinct DLVO table there by content, so a campaign builds each table once. The cache is
 capped at ``EPD_CACHE_MAX_MB`` (default 1000 MB): a write that takes it over evicts the least recently used
-entries. ``info`` prints the folder, the number of entries, their size and the cap; ``clear`` deletes the entries
-(only files named like cache entries, whatever folder EPD_CACHE_DIR names). ``EPD_CACHE_DIR=off`` disables it.
+entries. ``info`` prints the folder, the number of entries, their size and the cap; ``clear`` deletes exactly the
+entries epd wrote (files named like an entry that start with the entry header; nothing else, whatever folder
+EPD_CACHE_DIR names) and fails (exit 2) naming what it could not delete. ``EPD_CACHE_DIR=off`` disables it; naming a file is refused.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ def register(subparsers) -> None:
 def main(args) -> int:
     import os
 
-    from ..tables import CACHE_ENV, CACHE_MAX_ENV, TableCache, cache_max_bytes, table_cache_folder
+    from ..errors import UserError
+    from ..table_cache import CACHE_ENV, CACHE_MAX_ENV, TableCache, cache_max_bytes, table_cache_folder
 
     folder = table_cache_folder()
     if folder is None:
@@ -28,8 +30,13 @@ def main(args) -> int:
     cap = cache_max_bytes()
     cache = TableCache(folder, max_bytes=cap)
     if args.action == "clear":
-        n, size = cache.clear()
-        print(f"{folder}: removed {n} entries, {size / 2**20:.1f} MB")
+        n, size, failed = cache.clear()
+        done = f"{folder}: removed {n} entries, {size / 2**20:.1f} MB"
+        if failed:
+            path, why = failed[0]
+            raise UserError(f"{done}; could not delete {len(failed)} entries (first: {path}: {why}); "
+                            "is the cache read-only?")
+        print(done)
         return 0
     entries = cache.entries()
     size = sum(b for _, b, _ in entries)
