@@ -35,11 +35,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..contract import DECK_FILE, SCENE_FILE
-from ..errors import InputError
-from .driver import CHUNK_ATOM_STEPS, MAX_STEPS, RunResult, check_steps, chunk_ends
+from ..contract import RUN_JSON, SCENE_FILE
+from ..errors import InputError, UserError, short
+from .driver import CHUNK_ATOM_STEPS, MAX_STEPS, RunResult, check_steps, chunk_ends, stop_on_signal
 from .folder import last_restart, restart_files, truncate_dump
 from .mpi import detect_launch, launched_under_mpi, mpirun_command, world_comm
+from .record import read_json, setup_recovery
 from .session import execute
 
 __all__ = [
@@ -81,18 +82,22 @@ def build_scene_deck(scene):
 
 def run_scene(scene, folder, **kw) -> RunResult:
     """``epd run SCENE -o DIR``: build the deck of ``scene`` and run it (keywords as :func:`run_deck`)."""
-    return run_deck(build_scene_deck(scene), folder, **kw)
+    with stop_on_signal("building the deck (nothing was written to the run folder); run the same command again"):
+        deck = build_scene_deck(scene)
+    return run_deck(deck, folder, **kw)
 
 
 def resume_folder(folder, **kw) -> RunResult:
     """``epd run --resume DIR``: rebuild the deck from ``DIR/scene.yaml`` and continue the run."""
     folder = Path(folder)
     scene_file = folder / SCENE_FILE
+    record = read_json(folder / RUN_JSON)
+    if record.get("status") == "starting":  # before scene.yaml: an interrupted set-up may not have written it
+        raise UserError(f"--resume {short(str(folder))}: its run never started (its set-up was interrupted before "
+                        f"step 0; no restart): {setup_recovery(folder.absolute(), record)}")
     if not scene_file.is_file():
         raise InputError("--resume", str(folder), f"a run folder written by `epd run` (with {SCENE_FILE})")
-    deck = build_scene_deck(scene_file)
-    deck_in = folder / DECK_FILE
-    if deck_in.exists() and deck_in.read_text() != deck.text():
-        raise InputError("--resume", str(folder), "a run whose deck the installed epd still generates "
-                         "(in.lammps differs from the deck of scene.yaml; start a new run)")
+    # the folder's files are checked against run.json and this deck once the folder is locked (run.session)
+    with stop_on_signal("building the deck (the run folder is unchanged); run the same command again"):
+        deck = build_scene_deck(scene_file)
     return resume_deck(deck, folder, **kw)

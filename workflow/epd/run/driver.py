@@ -114,6 +114,26 @@ class _StopFlag:
         self._old.clear()
 
 
+@contextlib.contextmanager
+def stop_on_signal(what: str):
+    """Set-up (deck build, writing the run folder): SIGINT/SIGTERM raise :class:`RunInterrupted` at once, so
+    that the caller records the interruption and names the command that recovers (without a handler SIGTERM
+    would end the process without a word). The chunk loop has its own handler (:class:`_StopFlag`)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise RunInterrupted(f"interrupted by {signal.Signals(signum).name} while {what}", int(signum), 0)
+
+    old = {s: signal.signal(s, handler) for s in _SIGNALS}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
 class Driver:
     def __init__(self, deck, folder: RunFolder, *, comm, progress, chunk_steps, ghost_sync, resume):
         self.deck = deck
@@ -144,6 +164,7 @@ class Driver:
         self._restart_bytes = 0
         self._dump_bytes_per_chunk = 0
         self.fail_step: int | None = None
+        self.segment_t0: float | None = None  # perf_counter at the start of the running segment (rank 0)
 
     # collectives that degrade to no-ops in serial
     def barrier(self):
@@ -359,6 +380,9 @@ class Driver:
     def save_json(self, **kw) -> None:
         if self.rank == 0:
             self.data.update(kw)
+            if self.segment_t0 is not None:  # the running segment (the last one) as far as it got
+                self.data["segments"][-1].update(end_step=self.data.get("steps", self.step),
+                                                 wall_time_s=time.perf_counter() - self.segment_t0)
             rec.write_json(self.folder / RUN_JSON, self.data, on_full=self.run_folder.release_reserve)
 
     # -- the run ----------------------------------------------------------------------------

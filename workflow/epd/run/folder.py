@@ -30,6 +30,7 @@ from ..contract import LOCK_FILE, RESERVE_FILE, RESTART_DIR, RUN_FILES, RUN_JSON
 from ..errors import UserError, short
 
 _RESTART_RE = re.compile(r"^restart\.(\d+)(?:\.([0-9a-f]+))?\.bin$")
+_RECORD_TMP_RE = re.compile(r"^\.run\.json\.\d+\.tmp$")  # run.json being written when its writer was killed
 RESERVE_BYTES = 256 * 1024  # freed when the disk is full, so run.json can still be written
 MIN_FREE_BYTES = 1 << 20  # a chunk does not start with less free space than this (plus its estimate)
 _BAD_PATH_CHARS = set("\"'$\n\r\t")
@@ -202,10 +203,15 @@ class RunFolder:
         what = (f"holds run {old.get('run_id') or '?'} ({status} at step {old.get('steps')})"
                 if old else f"is not empty ({len(entries)} entries)")
         if not overwrite:
+            if status == "starting":  # its set-up was interrupted: nothing ran, nothing to continue
+                scene = old.get("scene_source") or "SCENE"
+                raise self._refuse(f"{what}: its set-up was interrupted before step 0 and nothing ran; start it "
+                                   f"again with `epd run {scene} -o {self.path} --overwrite`")
             hint = (f"continue it with `epd run --resume {short(str(self.path))}`, or " if old else "")
             raise self._refuse(f"{what}; {hint}pass --overwrite to replace it (or choose another folder)")
         ours = set(RUN_FILES) | set(old.get("files") or ()) | {RUN_JSON + ".tmp"}
-        foreign = [p.name for p in entries if p.name not in ours and p.name != RESTART_DIR]
+        foreign = [p.name for p in entries if p.name not in ours and p.name != RESTART_DIR
+                   and not _RECORD_TMP_RE.match(p.name)]
         if foreign or not old:
             raise self._refuse(
                 f"--overwrite replaces only a previous run's files, and this folder holds others "

@@ -5,7 +5,8 @@ Keys: ``status`` (running, completed, failed, interrupted), ``run_id``, ``steps`
 scene (name, sha256, content), ``inputs`` (the files the scene reads: path and sha256), ``deck_sha256``
 (the deck without comments, epd.content), ``file_sha256`` (name -> sha256 of every file the deck wrote into the
 folder, in.lammps included; ``--resume`` refuses a folder where one differs), versions, ``interaction``, output intervals, ``dt_limit_s``, deck
-``warnings``, ``table_report``, ``segments`` (one per ``epd run`` / ``--resume``), ``last_restart``,
+``warnings``, ``table_report``, ``segments`` (one per ``epd run`` / ``--resume``, written at its start and updated at every
+restart: a segment killed without a word is ``killed`` after the next ``--resume``), ``last_restart``,
 ``restarts`` (name -> step, bytes, sha256, recorded when written), ``files`` (the deck's files),
 ``lammps_warnings`` (count and the distinct messages of log.lammps), ``error`` / ``failed_at_step``,
 ``interrupted_at_step`` / ``signal``.
@@ -112,6 +113,13 @@ def merge_warnings(old: dict | None, new: Counter) -> dict:
             "messages": [{"message": m, "count": c} for m, c in counts.most_common(MAX_WARNING_KINDS)]}
 
 
+def setup_recovery(folder: Path, record: dict) -> str:
+    """The one command that recovers a folder whose set-up was interrupted (run.json ``starting``: no step ran,
+    its files may be partial): the same run started again in place."""
+    scene = record.get("scene_source") or "SCENE"
+    return f"start it again with `epd run {scene} -o {folder} --overwrite`"
+
+
 # -- the record of a driver (epd.run.driver.Driver) ------------------------------------------
 
 
@@ -134,7 +142,7 @@ def base_json(driver, old: dict) -> dict:
         "scene_name": driver.name,
         "scene_sha256": scene.sha256,
         "scene": scene.to_dict(),
-        "inputs": input_hashes(scene.data),
+        "inputs": input_hashes(scene.to_dict()),
         "deck_sha256": deck.sha256,
         "file_sha256": dict(old.get("file_sha256") or {}),
         **versions(),
@@ -149,7 +157,10 @@ def base_json(driver, old: dict) -> dict:
         "warnings": list(deck.warnings),
         "table_report": dict(deck.table_report),
         "files": sorted(deck.files),
-        "segments": list(old.get("segments", [])),
+        # a segment still "running" in the old record was killed without a word (SIGKILL, power cut): it ran
+        # up to its last record (end_step, wall_time_s as of its last restart)
+        "segments": [s | {"status": "killed"} if s.get("status") == "running" else s
+                     for s in old.get("segments", [])],
         "restarts": dict(old.get("restarts", {})),
         "last_restart": old.get("last_restart"),
         "lammps_warnings": old.get("lammps_warnings") or {"count": 0, "messages": []},
@@ -169,8 +180,9 @@ def finish_json(driver, seg: dict, result, status: str, error: str | None,
     if result is not None:
         seg["atom_steps_per_s"] = result.atom_steps_per_s
         seg["callback"] = result.callback
-    data["segments"].append(seg)
-    done = [s for s in data["segments"] if s.get("status") in ("completed", "interrupted")]
+    driver.segment_t0 = None
+    data["segments"][-1] = seg  # the running entry written at its start
+    done = [s for s in data["segments"] if s.get("status") in ("completed", "interrupted", "killed")]
     wall = sum(s["wall_time_s"] for s in done)
     atom_steps = sum(driver.natoms * (s["end_step"] - s["start_step"]) for s in done)
     step = driver.last_restart[0] if driver.last_restart and status != "completed" else driver.step

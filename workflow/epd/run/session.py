@@ -16,10 +16,10 @@ import time
 import uuid
 from pathlib import Path
 
-from ..contract import DUMP_FILE, LOG_FILE, RESTART_DIR, RUN_JSON, SCENE_FILE, restart_name
+from ..contract import DECK_FILE, DUMP_FILE, LOG_FILE, RESTART_DIR, RUN_JSON, SCENE_FILE, restart_name
 from ..errors import InputError, RunInterrupted, SimulationError, UserError, one_line, short
 from . import record as rec
-from .driver import MAX_STEPS, Driver, RunResult, check_steps
+from .driver import MAX_STEPS, Driver, RunResult, check_steps, stop_on_signal
 from .folder import RunFolder, is_disk_full, sha256_file, truncate_dump
 from .mpi import world_comm
 
@@ -51,6 +51,27 @@ def _verified_restart(folder: RunFolder, record: dict) -> tuple[int, Path]:
     return step, path
 
 
+def _verified_inputs(folder: RunFolder, record: dict, deck) -> None:
+    """Refuse to resume a folder whose deck files (in.lammps, tables, data file, scene.yaml) are not the ones the
+    run wrote (their sha256 in run.json ``file_sha256``) or not the ones the installed epd builds now.
+
+    LAMMPS reads the tables and the data file from the folder, so an edited table would be run silently."""
+    where = short(str(folder.path))
+    recorded = record.get("file_sha256") or {}
+    expected = {DECK_FILE: deck.text(), **deck.files}
+    new_run = f"start a new run (`epd run {where}/{SCENE_FILE} -o NEW_DIR`)"
+    for name in [DECK_FILE, *sorted(set(expected) | set(recorded) - {DECK_FILE})]:
+        path = folder.path / name
+        if not path.is_file():
+            raise UserError(f"--resume {where}: {name} is missing (the run read it); {new_run}")
+        if name in recorded and sha256_file(path) != recorded[name]:
+            raise UserError(f"--resume {where}: {name} changed since the run wrote it (its sha256 differs from the "
+                            f"one in {RUN_JSON} file_sha256): restore it, or {new_run}")
+        if name in expected and path.read_bytes() != expected[name].encode():
+            raise UserError(f"--resume {where}: {name} differs from the one the installed epd builds from "
+                            f"{SCENE_FILE} (the code or the table cache changed since the run); {new_run}")
+
+
 def _prepare(deck, folder: RunFolder, *, steps, resume: bool, overwrite: bool):
     """Rank 0: validate, lock and claim the folder; returns (run_id, restart, stop, old record, note)."""
     if steps is not None:
@@ -65,7 +86,11 @@ def _prepare(deck, folder: RunFolder, *, steps, resume: bool, overwrite: bool):
         folder.create()
         folder.lock()
         old = rec.read_json(folder.path / RUN_JSON)
+        if old.get("status") == "starting":
+            raise UserError(f"--resume {short(str(folder.path))}: its run never started (its set-up was interrupted "
+                            f"before step 0; no restart): {rec.setup_recovery(folder.path, old)}")
         restart = _verified_restart(folder, old)
+        _verified_inputs(folder, old, deck)
         stop = n_steps if steps is None else restart[0] + steps
         if stop <= restart[0]:
             raise InputError("--steps", steps, f"the run already reached step {restart[0]} of {n_steps}; "
@@ -121,11 +146,22 @@ def _run(driver: Driver, restart, stop: int, old: dict) -> RunResult:
         try:
             (folder / RESTART_DIR).mkdir(exist_ok=True)
             if restart is None:
-                # first of all a record: a folder left half-written (a full disk) is still known as this run's
-                rec.write_json(folder / RUN_JSON, {"status": "starting", "run_id": driver.run_id,
-                                                   "scene_name": driver.name, "steps": 0, "files": sorted(deck.files)})
-                deck.write(folder)
-                _write_scene_yaml(deck.scene, folder / SCENE_FILE)
+                # first of all a record: a folder left half-written (a full disk, a kill) is still known as this
+                # run's, and says how to start it again
+                source = Path(str(getattr(deck.scene, "source", "inline")))
+                starting = {"status": "starting", "run_id": driver.run_id, "scene_name": driver.name, "steps": 0,
+                            "scene_source": str(source.resolve()) if source.is_file() else None,
+                            "files": sorted(deck.files)}
+                rec.write_json(folder / RUN_JSON, starting)
+                try:
+                    with stop_on_signal("writing the run folder"):
+                        deck.write(folder)
+                        _write_scene_yaml(deck.scene, folder / SCENE_FILE)
+                except RunInterrupted as exc:
+                    raise RunInterrupted(f"scene {driver.name!r}: {exc} (before step 0; {RUN_JSON} says starting); "
+                                         f"{rec.setup_recovery(folder, starting)}", exc.signum, 0) from None
+                written.update({n: sha256_file(folder / n) for n in (DECK_FILE, SCENE_FILE, *sorted(deck.files))})
+                rec.write_json(folder / RUN_JSON, {**starting, "file_sha256": written})
             else:
                 truncate_dump(folder / DUMP_FILE, restart[0])
         except OSError as exc:
@@ -136,6 +172,7 @@ def _run(driver: Driver, restart, stop: int, old: dict) -> RunResult:
             return (folder / LOG_FILE).stat().st_size if restart is not None else 0
         return 0
 
+    written: dict[str, str] = {}  # name -> sha256 of the deck's files as written (rank 0, new runs)
     log_offset = _share(driver, write_files)
     driver.barrier()
     driver.last_restart = restart
@@ -151,11 +188,16 @@ def _run(driver: Driver, restart, stop: int, old: dict) -> RunResult:
         for w in deck.warnings:
             print(f"epd run: warning: scene {driver.name!r}: {w}", file=sys.stderr)
         driver.data = rec.base_json(driver, old)
+        if written:
+            driver.data["file_sha256"] = written
         seg = {"start_step": driver.step, "end_step": None, "mpi_ranks": driver.nranks,
                "resumed_from": f"{RESTART_DIR}/{restart[1].name}" if restart else None, "_t0": time.perf_counter()}
-        driver.data["segments"].append({k: v for k, v in seg.items() if k != "_t0"} | {"status": "running"})
+        # the segment is in run.json from its start and kept up to date at every restart (Driver.save_json), so a
+        # run killed without a word (SIGKILL, power cut) still records it; --resume marks it killed
+        driver.data["segments"].append({k: v for k, v in seg.items() if k != "_t0"}
+                                       | {"status": "running", "wall_time_s": 0.0})
+        driver.segment_t0 = seg["_t0"]
         driver.save_json()
-        driver.data["segments"].pop()
     result = None
     status, error, signum = "failed", None, 0
     try:
