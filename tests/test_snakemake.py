@@ -44,6 +44,28 @@ def test_editing_a_listed_scene_file_reruns_it(tmp_path):
     assert res.returncode == 0 and "rule simulate:" in out and "Nothing to be done" not in out, out[-2000:]
 
 
+@pytest.mark.lammps
+def test_editing_the_zeta_csv_a_listed_scene_reads_reruns_it(tmp_path):
+    """The files a listed scene reads are inputs of its run too: a changed zeta CSV reruns it."""
+    csv = tmp_path / "zeta.csv"
+    csv.write_text((REPO / "potentials" / "zeta_ZrO2_paper_fig1.csv").read_text())
+    scene = tmp_path / "mine.yaml"
+    scene.write_text((REPO / "workflow/epd/scenes/two_particles.yaml").read_text().replace(
+        "name: two_particles", "name: mine").replace("particles:\n", "particles:\n  zeta_csv: zeta.csv\n"))
+    cmd = [str(SNAKEMAKE), "--snakefile", str(REPO / "Snakefile"), "--directory", str(tmp_path),
+           "--config", "scenes=[\"mine\"]", f"scene_files={{\"mine\": \"{scene}\"}}", "--cores", "1", "--quiet"]
+    res = subprocess.run(["timeout", "-k", "10", "300", *cmd], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-3000:]
+    run = json.loads((tmp_path / "results/runs/mine/run.json").read_text())
+    assert run["inputs"]["particles.zeta_csv"]["path"] == str(csv)
+    res = subprocess.run(["timeout", "-k", "10", "120", *cmd[:-1], "-n"], capture_output=True, text=True)
+    assert "Nothing to be done" in res.stdout + res.stderr
+    csv.write_text(csv.read_text().replace("4.0,35", "4.0,5"))
+    res = subprocess.run(["timeout", "-k", "10", "120", *cmd[:-1], "-n"], capture_output=True, text=True)
+    out = res.stdout + res.stderr
+    assert res.returncode == 0 and "rule simulate:" in out and "Nothing to be done" not in out, out[-2000:]
+
+
 def test_paper_campaigns_dry_run(tmp_path):
     """`snakemake -n` of the paper campaigns (Fig. 4a-c, machine and cluster resolution) plans every run.
 

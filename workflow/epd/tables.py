@@ -1,5 +1,9 @@
 """Writer of LAMMPS ``pair_style table`` files with error-controlled resolution.
 
+(Over 400 lines: the N search, the near/far split and the error measure are one algorithm on one
+emulation of LAMMPS' interpolation, and the file format (~60 lines) writes what it found; the disk
+cache, a third job, lives in epd.table_cache.)
+
 How LAMMPS uses a table (pair_table.cpp, style ``linear``): when a file section is written
 with ``RSQ lo hi`` spacing, ``N`` equal to the pair style's N and ``hi`` equal to the pair
 cutoff, LAMMPS uses the file values directly (no spline): energy and F/r on N points evenly

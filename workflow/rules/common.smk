@@ -54,12 +54,30 @@ def scene_arg(scene):
 
 
 def scene_inputs(wc):
-    """The scene file of a single scene as an input (a change reruns it); shipped scenes: their YAML."""
+    """The scene file of a single scene and the files it reads (a zeta CSV) as inputs: a change of either reruns
+    it; shipped scenes: their YAML."""
     path = config.get("scene_files", {}).get(wc.scene)
-    if path is not None:
-        return [path]
-    shipped = os.path.join(os.path.dirname(epd.__file__), "scenes", f"{wc.scene}.yaml")
-    return [shipped] if os.path.exists(shipped) else []
+    if path is None:
+        shipped = os.path.join(os.path.dirname(epd.__file__), "scenes", f"{wc.scene}.yaml")
+        return [shipped] if os.path.exists(shipped) else []
+    return [path, *_files_read_by(path)]
+
+
+def _files_read_by(scene_path):
+    """The files a scene file names (epd.content.input_files), relative ones beside it; none if it is unreadable
+    (the run's job refuses it, naming the key)."""
+    import yaml
+
+    from epd.content import input_files
+
+    try:
+        with open(scene_path) as fh:
+            raw = yaml.safe_load(fh)
+    except (OSError, yaml.YAMLError):
+        return []
+    base = os.path.dirname(os.path.abspath(scene_path))
+    files = input_files(raw) if isinstance(raw, dict) else {}
+    return [p if os.path.isabs(p) else os.path.join(base, p) for p in map(str, files.values())]
 
 
 def _job(stage, campaign=None):
