@@ -180,3 +180,14 @@ def test_a_changed_zeta_csv_reruns_its_point_and_the_table_refuses_the_old_run(t
     with pytest.raises(UserError, match="its deck .* differs from the one built now"):
         check_run_is_current(run_dir, {**run, "deck_sha256": "f" * 64}, scene_path)
     shutil.rmtree(wd / "results")
+
+
+def test_a_csv_named_by_an_axis_is_read_beside_the_base_scene_and_hashed(tmp_path):
+    wd = _workdir(tmp_path)
+    other = _csv_with_zeta_at_ph4(wd / "config" / "scenes" / "other.csv", 5.0)
+    spec = yaml.safe_load((wd / "one.yaml").read_text())["campaigns"]["one"]
+    spec["axes"] = {"particles.zeta_csv": ["zeta.csv", "other.csv"]}
+    camp = load_campaign("one", spec, workdir=wd)  # the CSVs are beside the base scene, not in wd
+    a, b = camp.points
+    assert b.scene["particles"]["zeta_csv"] == str(other.resolve())
+    assert a.id != b.id and a.id == _campaign(wd).points[0].id  # zeta.csv by content: the base point's id

@@ -281,12 +281,12 @@ def _read_yaml(path: Path) -> dict:
 
 
 def _absolute_zeta(scene: dict, base_dir: Path) -> None:
-    # the point scene lives elsewhere: a zeta CSV relative to the base scene becomes absolute
-    part = scene.get("particles")
-    if isinstance(part, dict) and isinstance(part.get("zeta_csv"), str) and part["zeta_csv"] != "default":
-        p = Path(part["zeta_csv"])
+    # the point scene lives elsewhere: a file it reads (a zeta CSV) relative to the base scene becomes absolute
+    from ..content import input_files
+
+    for key, p in input_files(scene).items():
         if not p.is_absolute():
-            part["zeta_csv"] = str((base_dir / p).resolve())
+            set_key(scene, key, str((base_dir / p).resolve()))
 
 
 def _matches(point_axes: dict, where: dict) -> bool:
@@ -379,6 +379,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
         scene = copy.deepcopy(base)
         for k, v in axes.items():
             set_key(scene, k, v)
+        _absolute_zeta(scene, base_path.parent)  # a file named by set/axes: relative to the base scene too
         if spec.get("preset") is not None:
             set_key(scene, "numerics.preset", spec["preset"])
         pid = point_id(scene)
