@@ -41,7 +41,7 @@ from .driver import CHUNK_ATOM_STEPS, MAX_STEPS, RunResult, check_steps, chunk_e
 from .folder import last_restart, restart_files, truncate_dump
 from .mpi import detect_launch, launched_under_mpi, mpirun_command, world_comm
 from .record import read_json, setup_recovery
-from .session import execute
+from .session import execute, verify_deck_files
 
 __all__ = [
     "CHUNK_ATOM_STEPS", "MAX_STEPS", "RunResult", "build_scene_deck", "check_steps", "chunk_ends",
@@ -97,7 +97,7 @@ def resume_folder(folder, **kw) -> RunResult:
                         f"step 0; no restart): {setup_recovery(folder.absolute(), record)}")
     if not scene_file.is_file():
         raise InputError("--resume", str(folder), f"a run folder written by `epd run` (with {SCENE_FILE})")
-    # the folder's files are checked against run.json and this deck once the folder is locked (run.session)
     with stop_on_signal("building the deck (the run folder is unchanged); run the same command again"):
         deck = build_scene_deck(scene_file)
+    verify_deck_files(folder, record, deck)  # the run's files: as written, and as this epd builds them
     return resume_deck(deck, folder, **kw)

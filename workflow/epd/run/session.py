@@ -51,23 +51,26 @@ def _verified_restart(folder: RunFolder, record: dict) -> tuple[int, Path]:
     return step, path
 
 
-def _verified_inputs(folder: RunFolder, record: dict, deck) -> None:
+def verify_deck_files(folder: Path, record: dict, deck=None) -> None:
     """Refuse to resume a folder whose deck files (in.lammps, tables, data file, scene.yaml) are not the ones the
-    run wrote (their sha256 in run.json ``file_sha256``) or not the ones the installed epd builds now.
+    run wrote (their sha256 in run.json ``file_sha256``) or, given ``deck``, not the ones it builds now (what
+    ``epd run --resume`` checks with the deck the installed epd builds from scene.yaml).
 
     LAMMPS reads the tables and the data file from the folder, so an edited table would be run silently."""
-    where = short(str(folder.path))
+    where = short(str(folder))
     recorded = record.get("file_sha256") or {}
-    expected = {DECK_FILE: deck.text(), **deck.files}
+    expected = {DECK_FILE: deck.text(), **deck.files} if deck is not None else {}
     new_run = f"start a new run (`epd run {where}/{SCENE_FILE} -o NEW_DIR`)"
-    for name in [DECK_FILE, *sorted(set(expected) | set(recorded) - {DECK_FILE})]:
-        path = folder.path / name
-        if not path.is_file():
+    names = [DECK_FILE, *sorted(set(expected) | set(recorded) - {DECK_FILE})]
+    for name in names:
+        path = folder / name
+        if (name in recorded or name in expected) and not path.is_file():
             raise UserError(f"--resume {where}: {name} is missing (the run read it); {new_run}")
         if name in recorded and sha256_file(path) != recorded[name]:
             raise UserError(f"--resume {where}: {name} changed since the run wrote it (its sha256 differs from the "
                             f"one in {RUN_JSON} file_sha256): restore it, or {new_run}")
-        if name in expected and path.read_bytes() != expected[name].encode():
+    for name in names:
+        if name in expected and (folder / name).read_bytes() != expected[name].encode():
             raise UserError(f"--resume {where}: {name} differs from the one the installed epd builds from "
                             f"{SCENE_FILE} (the code or the table cache changed since the run); {new_run}")
 
@@ -90,7 +93,7 @@ def _prepare(deck, folder: RunFolder, *, steps, resume: bool, overwrite: bool):
             raise UserError(f"--resume {short(str(folder.path))}: its run never started (its set-up was interrupted "
                             f"before step 0; no restart): {rec.setup_recovery(folder.path, old)}")
         restart = _verified_restart(folder, old)
-        _verified_inputs(folder, old, deck)
+        verify_deck_files(folder.path, old)  # (the deck given is the caller's: resume_deck may change it)
         stop = n_steps if steps is None else restart[0] + steps
         if stop <= restart[0]:
             raise InputError("--steps", steps, f"the run already reached step {restart[0]} of {n_steps}; "
