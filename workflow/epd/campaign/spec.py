@@ -32,7 +32,8 @@ position (``1``, ``2``, ...). ``mpi_points`` then names points by override keys 
 
 A point is one combination of axis values (or one entry of ``points``); its id is ``p`` + 12 hex digits of the SHA-256 of
 the canonical JSON of its scene (the base scene's YAML content with the overrides applied, without
-name, description and seed). Editing the base scene or an override changes every id (all points
+name, description and seed) and of the content of every file the scene reads (a zeta CSV: its bytes,
+not its path). Editing the base scene, an override or a file it reads changes every id (all points
 rerun); editing one axis value adds new ids for the new values only. Comments in the base scene
 change nothing.
 
@@ -243,8 +244,18 @@ def set_key(d: dict, dotted: str, value) -> None:
 
 
 def point_id(scene: dict) -> str:
-    """``p`` + 12 hex digits of the SHA-256 of the canonical JSON of a point scene (name/description ignored)."""
+    """``p`` + 12 hex digits of the SHA-256 of the canonical JSON of a point scene (name/description ignored),
+    where a file the scene names (:func:`epd.content.input_files`) stands as the SHA-256 of its bytes, not its
+    path: a changed zeta CSV is a new point, the same CSV elsewhere the same point (a scene that names no file
+    keeps the id it had before files entered the id)."""
+    from ..content import input_hashes
+
     body = {k: v for k, v in scene.items() if k not in ("name", "description")}
+    files = input_hashes(scene)
+    if files:
+        body = copy.deepcopy(body)
+        for key, v in files.items():
+            set_key(body, key, {"sha256": v["sha256"]})
     return "p" + hashlib.sha256(canonical_json(body).encode()).hexdigest()[:12]
 
 
@@ -270,12 +281,12 @@ def _read_yaml(path: Path) -> dict:
 
 
 def _absolute_zeta(scene: dict, base_dir: Path) -> None:
-    # the point scene lives elsewhere: a zeta CSV relative to the base scene becomes absolute
-    part = scene.get("particles")
-    if isinstance(part, dict) and isinstance(part.get("zeta_csv"), str) and part["zeta_csv"] != "default":
-        p = Path(part["zeta_csv"])
+    # the point scene lives elsewhere: a file it reads (a zeta CSV) relative to the base scene becomes absolute
+    from ..content import input_files
+
+    for key, p in input_files(scene).items():
         if not p.is_absolute():
-            part["zeta_csv"] = str((base_dir / p).resolve())
+            set_key(scene, key, str((base_dir / p).resolve()))
 
 
 def _matches(point_axes: dict, where: dict) -> bool:
@@ -368,6 +379,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
         scene = copy.deepcopy(base)
         for k, v in axes.items():
             set_key(scene, k, v)
+        _absolute_zeta(scene, base_path.parent)  # a file named by set/axes: relative to the base scene too
         if spec.get("preset") is not None:
             set_key(scene, "numerics.preset", spec["preset"])
         pid = point_id(scene)
