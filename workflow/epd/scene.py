@@ -513,6 +513,7 @@ def load_scene(path_or_name) -> Scene:
 
 MAX_SCENE_BYTES = 1_000_000
 MAX_YAML_NODES = 100_000  # nodes of the document with every alias expanded (a billion-laughs bomb is refused)
+MAX_YAML_DEPTH = 64  # nesting of mappings and lists (the composer recurses: 10,000 levels overflow the stack)
 
 
 class _StrictLoader(yaml.SafeLoader):
@@ -533,6 +534,16 @@ class _StrictLoader(yaml.SafeLoader):
             seen[key] = key_node.start_mark.line
         return super().construct_mapping(node, deep=deep)
 
+    def compose_node(self, parent, index):
+        self._depth = getattr(self, "_depth", 0) + 1
+        try:
+            if self._depth > MAX_YAML_DEPTH:
+                raise yaml.composer.ComposerError(None, None, f"nested deeper than {MAX_YAML_DEPTH} levels",
+                                                  self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
 
 def _expanded_nodes(node, memo: dict) -> int:
     """Number of nodes of ``node`` with aliases expanded (memoised on shared nodes, so O(distinct nodes))."""
@@ -550,14 +561,15 @@ def _expanded_nodes(node, memo: dict) -> int:
     return memo[key]
 
 
-def load_yaml(text: str, source: str = "scene"):
-    """Parse YAML text safely: duplicate keys refused, alias expansion bounded; errors as one InputError."""
+def load_yaml(text: str, source: str = "scene", field: str = "scene"):
+    """Parse YAML text safely: duplicate keys refused, nesting and alias expansion bounded; errors as one
+    InputError naming ``field`` (the option or key that gave the file) and ``source``."""
     try:
         loader = _StrictLoader(text)
         try:
             node = loader.get_single_node()
             if node is not None and _expanded_nodes(node, {}) > MAX_YAML_NODES:
-                raise InputError("scene", source, f"a YAML document of at most {MAX_YAML_NODES} values with its "
+                raise InputError(field, source, f"a YAML document of at most {MAX_YAML_NODES} values with its "
                                  "aliases expanded (anchors/aliases expand to too much)")
             return loader.construct_document(node) if node is not None else None
         finally:
@@ -566,7 +578,7 @@ def load_yaml(text: str, source: str = "scene"):
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1})" if mark is not None else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise InputError("scene", source, f"valid YAML{where}: {one_line(problem, 200)}") from None
+        raise InputError(field, source, f"valid YAML{where}: {one_line(problem, 200)}") from None
 
 
 def shipped_scenes() -> list[str]:

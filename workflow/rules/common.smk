@@ -7,28 +7,35 @@ from snakemake.utils import validate
 
 import epd
 from epd.campaign import load_campaign
-from epd.errors import InputError
+from epd.campaign.config import check_config, read_config
+from epd.errors import InputError, UserError
 from epd.lammps_runtime import venv_lib_dir
 
 
 
 def _merged_config(cli):
-    """Repository defaults <- working-directory config/config.yaml <- --configfile/--config (``cli``)."""
-    import yaml
+    """Repository defaults <- working-directory config/config.yaml <- --configfile/--config (``cli``).
+
+    Every file is read again with epd's strict loader (Snakemake's keeps the last of duplicate keys)."""
     from snakemake.utils import update_config
 
     base_file = os.path.join(workflow.basedir, "config", "config.yaml")
-    with open(base_file) as fh:
-        merged = yaml.safe_load(fh)
+    merged = read_config(base_file)
     local = os.path.abspath(os.path.join("config", "config.yaml"))
     if os.path.isfile(local) and local != os.path.abspath(base_file):
-        with open(local) as fh:
-            update_config(merged, yaml.safe_load(fh) or {})
+        update_config(merged, read_config(local))
+    for path in workflow.overwrite_configfiles:
+        read_config(path)  # only to refuse what Snakemake's loader let through; ``cli`` holds its values
     update_config(merged, cli)
     return merged
 
 
-_merged = _merged_config(config)
+try:
+    _merged = _merged_config(config)
+    # the one-line error epd plan gives, before Snakemake's own (a multi-line dump of the schema)
+    check_config(_merged)
+except (InputError, UserError, OSError, UnicodeDecodeError) as exc:
+    raise WorkflowError(f"config: {exc}") from None
 config.clear()
 config.update(_merged)
 validate(config, schema="../schemas/config.schema.yaml")

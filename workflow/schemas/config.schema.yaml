@@ -158,6 +158,11 @@ $defs:
         oneOf: [{type: "null"}, {type: integer, minimum: 1}]
         default: null
         description: run only this many steps (tests); null = each scene's duration
+      max_runs:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        description: "bound on points x seeds, checked before expanding (default 1000; raise it on purpose)"
       tasks: {type: integer, minimum: 1, default: 1, description: MPI tasks of every run}
       mpi_tasks: {type: integer, minimum: 2, default: 2, description: MPI tasks of the runs in mpi_points}
       mpi_points:

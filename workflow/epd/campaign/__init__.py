@@ -2,6 +2,8 @@
 
 The Snakemake rules (workflow/rules/campaign.smk) only declare files and call into this package:
 
+- :mod:`epd.campaign.config`: read a workflow config strictly, check it against the schema and bound
+  each campaign's size before it is expanded (``epd plan`` and the Snakefile);
 - :mod:`epd.campaign.spec`: load and check a campaign of the config, expand its axes into points
   with content-hashed ids, write each run's scene;
 - :mod:`epd.campaign.table`: finish a run folder atomically, the aggregate table (one row per run),

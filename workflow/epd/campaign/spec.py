@@ -57,6 +57,7 @@ import yaml
 
 from ..errors import InputError
 from ..scene import NAME_RE, SCENES_DIR, canonical_json, scene_from_dict
+from .config import check_campaign_size
 
 #: keys a campaign never sets through axes/set: they are the campaign's own
 RESERVED_KEYS = ("name", "description", "numerics.seed", "numerics.preset")
@@ -344,6 +345,15 @@ def load_campaign(name: str, spec: dict, workdir: str | Path = ".", validate_sce
 def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tuple[Path, ...]) -> Campaign:
     if not NAME_RE.match(name) or len(name) > 40:
         raise InputError("name", name, "1-40 characters from [A-Za-z0-9_-]")
+    if not isinstance(spec, dict):
+        raise InputError("campaign", spec, "a mapping (base_scene, axes or points, seeds, ...)")
+    check_campaign_size(name, spec)  # before anything is expanded: 10^6 points are refused, not built
+    for key in ("base_scene", "seeds"):
+        if key not in spec:
+            raise InputError(key, None, f"a {key} key in the campaign")
+    if not isinstance(spec["seeds"], list) or not spec["seeds"] or any(
+            isinstance(s, bool) or not isinstance(s, int) or not 1 <= s <= 2**31 - 1 for s in spec["seeds"]):
+        raise InputError("seeds", spec["seeds"], "a non-empty list of integers from 1 to 2147483647")
     base_path = resolve_base_scene(spec["base_scene"], workdir, also)
     base = _read_yaml(base_path)
     _absolute_zeta(base, base_path.parent)
@@ -351,6 +361,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     for key in list(spec.get("set", {})) + [k for c in combos for k in c]:
         if key in RESERVED_KEYS:
             raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys)")
+    _check_set_once(spec, combos)
     if spec.get("preset") is not None:
         _drop_preset_keys(base, spec["preset"])
     for key, value in spec.get("set", {}).items():
@@ -397,6 +408,28 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     if len(set(seeds)) != len(seeds):
         raise InputError("seeds", list(seeds), "distinct seeds")
     return Campaign(name, spec, base_path, tuple(points), seeds)
+
+
+def _overlaps(a: str, b: str) -> bool:
+    """True when scene keys ``a`` and ``b`` set the same value (equal, or one a mapping holding the other)."""
+    return a == b or a.startswith(b + ".") or b.startswith(a + ".")
+
+
+def _check_set_once(spec: dict, combos: list[dict]) -> None:
+    """Refuse a scene key that ``set:`` and an axis (or a point) both give: one of them would win silently."""
+    fixed = list(spec.get("set") or {})
+    varied = list(dict.fromkeys(k for c in combos for k in c))
+    where = "axes" if "axes" in spec else "points"
+    for k in varied:
+        for f in fixed:
+            if _overlaps(k, f):
+                raise InputError(f"set.{f}", spec["set"][f], f"a key not also given by {where} ({where} set {k})")
+    for c in combos[:1] if where == "axes" else combos:
+        keys = list(c)
+        for i, k in enumerate(keys):
+            for other in keys[i + 1:]:
+                if _overlaps(k, other):
+                    raise InputError(f"{where}.{other}", c[other], f"a key not inside another key of {where} ({k})")
 
 
 def _drop_preset_keys(base: dict, preset: str) -> None:

@@ -28,9 +28,8 @@ def register(subparsers) -> None:
 def main(args) -> int:
     from pathlib import Path
 
-    import yaml
-
     from ..campaign import load_campaign
+    from ..campaign.config import check_config, read_config
     from ..campaign.plan import format_plan, orphan_folders, plan_campaign
     from ..errors import InputError, UserError
 
@@ -43,9 +42,13 @@ def main(args) -> int:
         raise InputError("--root", args.root, "an existing folder (the workflow's working directory)")
     specs: dict = {}
     for path in args.config:
-        doc = yaml.safe_load(Path(path).read_text()) or {}
-        if not isinstance(doc, dict) or not isinstance(doc.get("campaigns", {}), dict):
+        doc = read_config(path)  # strict: a duplicate key is refused, as in a scene
+        if not isinstance(doc.get("campaigns", {}), dict):
             raise UserError(f"{path}: not a workflow config (a mapping with `campaigns: {{name: ...}}`)")
+        try:  # the schema Snakemake applies (campaigns only: a campaign file need not hold the rest)
+            check_config(doc, part="campaigns")
+        except InputError as exc:
+            raise InputError(f"{path}: {exc.field}", exc.value, exc.allowed) from None
         specs.update(doc.get("campaigns") or {})
     names = args.campaign or list(specs)
     if not names:

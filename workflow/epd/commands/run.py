@@ -68,7 +68,7 @@ def _relaunch(args) -> int:
 
 def main(args) -> int:
     from ..run import check_steps, detect_launch, resume_folder, run_scene, world_comm
-    from ..run.mpi import MAX_RANKS
+    from ..run.mpi import check_np
 
     if args.resume and (args.scene or args.output):
         raise InputError("epd run", "--resume with SCENE/-o", "either `epd run SCENE -o DIR` or `epd run --resume DIR`")
@@ -80,11 +80,10 @@ def main(args) -> int:
         check_steps(args.steps)
     launch = detect_launch()
     if args.np is not None:
-        if not 1 <= args.np <= MAX_RANKS:
-            raise InputError("--np", args.np, f"a number of MPI ranks from 1 to {MAX_RANKS}")
         if launch.parallel:
             raise UserError(f"--np {args.np}: epd is already one of {launch.tasks} tasks of a launcher "
                             f"({launch.source}); drop --np (the launch decides the ranks) or run without the launcher")
+        check_np(args.np)  # before anything starts: not hundreds of ranks on 2 cores
         if args.np > 1:
             return _relaunch(args)
     comm = world_comm()

@@ -15,6 +15,12 @@ srun (``SLURM_STEP_NUM_TASKS`` or ``SLURM_NTASKS`` with ``SLURM_PROCID``, only i
 process cannot join the launcher's MPI (N singleton copies, each with COMM_WORLD of size 1: the
 launcher's MPI is not the venv's MPICH), :func:`world_comm` refuses with one line instead of running N
 copies into one folder or silently one rank.
+
+Launches are bounded by what can run at once (:func:`check_np`, :func:`check_local_ranks`): ``--np N``
+above the cores this process may use (or, inside a Slurm job, above its ``SLURM_NTASKS``) is refused
+before anything starts, and so is a launch that puts more ranks on this node (``MPI_LOCALNRANKS``, set by
+Hydra) than it has cores: the ranks of one simulation wait for each other at every step, so
+oversubscribed they only crawl (and ``--np 1000`` on 2 cores starts hundreds of processes and hangs).
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ import sys
 import warnings
 from dataclasses import dataclass
 
-from ..errors import UserError
+from ..errors import InputError, UserError
 from ..lammps_runtime import mpi_environment, venv_lib_dir
 
 MAX_RANKS = 4096  # upper bound of --np (a sanity bound, far above a single node)
@@ -73,6 +79,40 @@ def detect_launch(environ=None) -> Launch:
     return Launch()
 
 
+def task_limit(environ=None) -> tuple[int, str]:
+    """How many ranks may run at once here, and whence: the Slurm job's tasks inside a job, else the cores
+    this process may run on (its CPU affinity, which a container or ``taskset`` narrows)."""
+    env = os.environ if environ is None else environ
+    tasks = _int(env, "SLURM_NTASKS")
+    if env.get("SLURM_JOB_ID") is not None and tasks is not None and tasks >= 1:
+        return tasks, f"the Slurm job's tasks, SLURM_NTASKS={tasks}"
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return cores, f"the cores this process may use: {cores}"
+
+
+def check_np(np_: int, environ=None) -> int:
+    """``--np`` within 1 and :func:`task_limit` (InputError with both numbers otherwise)."""
+    if not 1 <= np_ <= MAX_RANKS:
+        raise InputError("--np", np_, f"a number of MPI ranks from 1 to {MAX_RANKS}")
+    limit, whence = task_limit(environ)
+    if np_ > limit:
+        raise InputError("--np", np_, f"at most {limit} ranks ({whence}); more ranks than that only wait for "
+                         "each other")
+    return np_
+
+
+def check_local_ranks(environ=None) -> None:
+    """Refuse a launch that put more ranks on this node than it has cores (Hydra's ``MPI_LOCALNRANKS``)."""
+    env = os.environ if environ is None else environ
+    local = _int(env, "MPI_LOCALNRANKS")
+    if local is None or local <= 1 or env.get("SLURM_JOB_ID") is not None:
+        return  # under Slurm the allocation decides (srun places the tasks it was given)
+    limit, whence = task_limit(env)
+    if local > limit:
+        raise UserError(f"launched as {local} ranks on this node (MPI_LOCALNRANKS={local}) but at most {limit} "
+                        f"can run at once ({whence}); launch at most {limit} ranks (mpirun -np {limit})")
+
+
 def launched_under_mpi() -> bool:
     """True when a launcher (mpirun/mpiexec/srun) started this process as one of several tasks."""
     return detect_launch().parallel
@@ -87,6 +127,7 @@ def world_comm():
     launch = detect_launch()
     if not launch.parallel:
         return None
+    check_local_ranks()
     with warnings.catch_warnings():  # mpi4py's own "suspicious MPI execution environment": ours below says more
         warnings.simplefilter("ignore", RuntimeWarning)
         from mpi4py import MPI  # import before creating LAMMPS
