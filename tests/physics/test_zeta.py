@@ -1,3 +1,6 @@
+import re
+import warnings
+
 import numpy as np
 import pytest
 
@@ -32,14 +35,24 @@ def test_user_csv(tmp_path):
 @pytest.mark.parametrize("text, field", [
     ("pH,zeta\n3,50\n9,-50\n", "header"),
     ("pH,zeta_mV\n3,50\n2,-50\n", "zeta_curve.pH"),
-    ("pH,zeta_mV\n3,500\n9,-50\n", "zeta_curve.zeta_mV"),
-    ("pH,zeta_mV\n3,abc\n9,-50\n", "data"),
+    ("pH,zeta_mV\n3,500\n9,-50\n", "line 2: zeta_mV: 500.0 is not allowed"),
+    ("pH,zeta_mV\n3,abc\n9,-50\n", "line 2: '3,abc' is not allowed; two numbers"),
+    ("pH,zeta_mV\n3,50\n9,-50,1\n", "line 3: '9,-50,1' is not allowed; two numbers"),
+    ("# c\n\npH,zeta_mV\n3,50\ninf,-50\n", "line 5: pH: inf is not allowed; a finite pH from 0 to 14"),
+    ("pH,zeta_mV\n1e300,50\n9,-50\n", "line 2: pH: 1e"),
+    ("pH,zeta_mV\n-1e300,50\n9,-50\n", "line 2: pH: -1e"),
+    ("pH,zeta_mV\n3,50\nnan,-50\n", "line 3: pH: nan"),
+    ("pH,zeta_mV\n3,-1e300\n9,-50\n", "line 2: zeta_mV"),
+    ("# only a comment\n", "header"),
 ])
 def test_bad_csv_names_the_problem(tmp_path, text, field):
     p = tmp_path / "bad.csv"
     p.write_text(text)
-    with pytest.raises(InputError, match=field):
-        ZetaCurve.from_csv(p)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no numpy warning on the way: the row is refused first
+        with pytest.raises(InputError, match=re.escape(field)) as err:
+            ZetaCurve.from_csv(p)
+    assert str(p) in str(err.value) and "\n" not in str(err.value)
 
 
 def test_missing_file():

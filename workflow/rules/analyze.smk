@@ -18,4 +18,4 @@ rule analyze:
         mem_mb=mem_mb("analyze"),
         **slurm_resources(),
     shell:
-        "{EPD} analyze {input.dump} --run-json {input.run_json} -o {params.folder} > {log} 2>&1"
+        "{EPD} analyze {input.dump} --run-json {input.run_json} -o {params.folder} --overwrite > {log} 2>&1"

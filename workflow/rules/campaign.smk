@@ -114,7 +114,7 @@ rule campaign_analyze:
         mem_mb=mem_mb("analyze"),
         **slurm_resources(),
     shell:
-        "{EPD} analyze {input.run}/dump.lammpstrj --run-json {input.run}/run.json -o {params.folder} > {log} 2>&1"
+        "{EPD} analyze {input.run}/dump.lammpstrj --run-json {input.run}/run.json -o {params.folder} --overwrite > {log} 2>&1"
 
 
 rule campaign_manifest:

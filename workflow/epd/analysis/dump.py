@@ -258,6 +258,11 @@ class _Scan:
     error: DumpFrameError | None
 
 
+#: magic bytes of compressed files (a dump written through gzip, bzip2, xz or zstd) -> the format's name
+_COMPRESSED_NAMES = {b"\x1f\x8b": "gzip", b"BZh": "bzip2", b"\xfd7zXZ": "xz", b"\x28\xb5\x2f\xfd": "zstd"}
+_COMPRESSED = tuple(_COMPRESSED_NAMES)
+
+
 def _scan(path: Path) -> _Scan:
     """Check the structure of every frame (header lines, atom count, line count).
 
@@ -283,6 +288,9 @@ def _scan(path: Path) -> _Scan:
                 continue  # blank line between frames / at the end
             step = None
             try:
+                if k == 0 and line.startswith(_COMPRESSED):
+                    kind = next(name for magic, name in _COMPRESSED_NAMES.items() if line.startswith(magic))
+                    raise ValueError(f"a {kind}-compressed file, not a text dump: decompress it first")
                 if not line.startswith(b"ITEM: TIMESTEP"):
                     raise ValueError(f"expected 'ITEM: TIMESTEP', found {line[:40].decode(errors='replace').strip()!r}")
                 s = f.readline()
@@ -297,6 +305,8 @@ def _scan(path: Path) -> _Scan:
                     n = int(s)
                 except ValueError:
                     raise ValueError(f"bad number of atoms {s[:40].decode(errors='replace').strip()!r}") from None
+                if n < 1:
+                    raise ValueError(f"{n} atoms in the frame (a dump with no particles has nothing to analyse)")
                 if n_atoms is None:
                     n_atoms = n
                 elif n != n_atoms:

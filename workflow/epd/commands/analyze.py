@@ -15,7 +15,9 @@ periodic y boundary, or no run.json/scene naming one: ``--cathode ylo`` names th
 boundary) there are no deposit metrics and packing and order cover all particles. Each such
 gap is one ``note:`` line on stderr saying what to pass.
 ``-o DIR`` writes frames.csv, profiles.csv, clusters.csv, particles.csv, bonds.csv and
-analysis.json (a sub-folder per dump when there are several). A truncated or corrupt dump is
+analysis.json (a sub-folder per dump when there are several) into a new or empty folder;
+``--overwrite`` replaces a previous analysis there (its files only: a folder holding anything
+else is refused, so no table of another analysis is left beside the new ones). A truncated or corrupt dump is
 reported on stderr as ``<file>: frame <k>: <reason>``; the frames before it are still analysed and
 written, and the exit code is 1.
 """
@@ -110,7 +112,9 @@ def register(subparsers) -> None:
     g.add_argument("--stop", type=int, default=None, help="stop frame (Python slice)")
     g.add_argument("--step", type=int, default=None, help="frame step >= 1 (Python slice)")
     p.add_argument("--json", action="store_true", help="print JSON (frames, final, t_c_s)")
-    p.add_argument("-o", "--output", metavar="DIR", default=None, help="write CSV tables and analysis.json here")
+    p.add_argument("-o", "--output", metavar="DIR", default=None,
+                   help="write CSV tables and analysis.json here (a new or empty folder)")
+    p.add_argument("--overwrite", action="store_true", help="replace a previous epd analyze output in DIR")
     p.set_defaults(func=run)
 
 
@@ -203,6 +207,43 @@ def check_output_folder(option: str, folder) -> Path:
     return p
 
 
+#: the files :meth:`epd.analysis.DepositAnalysis.write_tables` writes (in DIR, or in a sub-folder per dump)
+ANALYSIS_FILES = frozenset({"frames.csv", "profiles.csv", "clusters.csv", "particles.csv", "bonds.csv",
+                            "analysis.json"})
+
+
+def claim_analysis_folder(folder: Path, overwrite: bool) -> str | None:
+    """Make sure ``folder`` (existing) may receive a new analysis: empty, or with ``overwrite`` a previous
+    analysis only, which is removed (so no stale table stays). Returns a note of what was removed."""
+    entries = sorted(folder.iterdir())
+    if not entries:
+        return None
+
+    def ours(p: Path) -> bool:
+        if p.is_symlink():
+            return False
+        if p.is_dir():
+            return all(q.is_file() and not q.is_symlink() and q.name in ANALYSIS_FILES for q in p.iterdir())
+        return p.is_file() and p.name in ANALYSIS_FILES
+
+    foreign = [p.name for p in entries if not ours(p)]
+    if foreign:
+        raise UserError(f"-o: {str(folder)!r} is not allowed; a new or empty folder (it holds "
+                        f"{_short(', '.join(foreign), 120)}, which epd analyze did not write)")
+    if not overwrite:
+        raise UserError(f"-o: {str(folder)!r} is not allowed; a new or empty folder (it holds a previous "
+                        f"analysis: {_short(', '.join(p.name for p in entries), 120)}); pass --overwrite to "
+                        "replace it")
+    removed = 0
+    for p in entries:
+        for q in sorted(p.iterdir()) if p.is_dir() else [p]:
+            q.unlink()
+            removed += 1
+        if p.is_dir():
+            p.rmdir()
+    return f"-o {folder}: --overwrite removed the previous analysis ({removed} files)"
+
+
 def check_frame_range(args, n_frames: int, path) -> None:
     if args.step is not None and args.step < 1:
         raise UserError(f"--step: {args.step} is not allowed; an integer >= 1 (every step-th frame)")
@@ -257,8 +298,10 @@ def _print_text(a) -> None:
               f"{_fmt(f['packing_density'], '8.4f')} {_fmt(f[order], '6.3f')} {_fmt(f['coordination_mean'], '5.2f')} "
               f"{_fmt(f['f_primary'], '6.3f')} {_fmt(f['f_secondary'], '6.3f')} {f['n_clusters']:8d}  {f['state']}")
     tc = d["t_c_s"]
+    # without the interaction no pair is known to be primary-bound: t_c is unknown, not "not reached"
+    unknown = "unknown (no interaction parameters: pass --scene, or --zeta-mV and --debye-length-nm)"
     print(f"  t_c (primary-bound fraction of the zone >= {d['t_c_threshold']:g}): "
-          + ("not reached" if tc is None else f"{tc:.4g} s"))
+          + (unknown if not d.get("interaction_known", True) else "not reached" if tc is None else f"{tc:.4g} s"))
 
 
 def run(args) -> int:
@@ -269,8 +312,14 @@ def run(args) -> int:
         analyses = [_analysis(args, t) for t in trajs]
     except InputError as exc:
         raise UserError(str(exc)) from None
+    if args.overwrite and not args.output:
+        raise UserError("--overwrite: is not allowed without -o DIR (it replaces a previous analysis in DIR)")
     if args.output:
+        existed = Path(args.output).is_dir()
         check_output_folder("-o", args.output)
+        note = claim_analysis_folder(Path(args.output), args.overwrite) if existed else None
+        if note:
+            print(f"epd analyze: note: {note}", file=sys.stderr)
     for t in trajs:
         print_notes("analyze", t)
     failed = False

@@ -7,16 +7,18 @@ The curve is data, not code: a CSV of (pH, zeta_mV) points, interpolated monoton
 from __future__ import annotations
 
 import csv
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, short
 from .pchip import Pchip
 
 POTENTIALS_DIR = Path(__file__).resolve().parents[3] / "potentials"
 DEFAULT_ZETA_CSV = POTENTIALS_DIR / "zeta_ZrO2_paper_fig1.csv"
+PH_RANGE = (0.0, 14.0)  # the pH of a tabulated point (aqueous suspensions)
 
 
 @dataclass(frozen=True)
@@ -55,15 +57,34 @@ class ZetaCurve:
         if not path.is_file():
             raise InputError("zeta_curve", str(path), "an existing CSV file with columns pH,zeta_mV")
         with path.open(newline="") as fh:
-            rows = [r for r in csv.reader(line for line in fh if line.strip() and not line.lstrip().startswith("#"))]
-        header, data = rows[0], rows[1:]
+            lines = [(i, line) for i, line in enumerate(fh, 1) if line.strip() and not line.lstrip().startswith("#")]
+        if not lines:
+            raise InputError(f"{path}: header", "", "exactly 'pH,zeta_mV' (the file has no rows)")
+        rows = [(i, r) for (i, _), r in zip(lines, csv.reader(line for _, line in lines), strict=True)]
+        header, data = rows[0][1], rows[1:]
         if [h.strip() for h in header] != ["pH", "zeta_mV"]:
             raise InputError(f"{path}: header", ",".join(header), "exactly 'pH,zeta_mV'")
+        values = []
+        for line, row in data:
+            try:
+                ph, zeta_mV = (float(x) for x in row) if len(row) == 2 else (None, None)
+            except ValueError:
+                ph = zeta_mV = None
+            if ph is None or zeta_mV is None:
+                raise InputError(f"{path}: line {line}", ",".join(row), f"two numbers, pH,zeta_mV (not {short(','.join(row), 40)})")
+            # checked per row, so that the file and row are named (not a numpy warning in the physics later)
+            if not (math.isfinite(ph) and PH_RANGE[0] <= ph <= PH_RANGE[1]):
+                raise InputError(f"{path}: line {line}: pH", ph,
+                                 f"a finite pH from {PH_RANGE[0]:g} to {PH_RANGE[1]:g} (not {row[0].strip()})")
+            if not (math.isfinite(zeta_mV) and abs(zeta_mV) <= 300):
+                raise InputError(f"{path}: line {line}: zeta_mV", zeta_mV,
+                                 f"a finite zeta within +-300 mV (not {row[1].strip()})")
+            values.append((ph, zeta_mV))
+        arr = np.array(values, dtype=float).reshape(-1, 2)
         try:
-            arr = np.array([[float(a), float(b)] for a, b in data])
-        except ValueError as exc:
-            raise InputError(f"{path}: data", str(exc), "numbers in both columns") from None
-        return cls(arr[:, 0], arr[:, 1] * 1e-3, source=str(path))
+            return cls(arr[:, 0], arr[:, 1] * 1e-3, source=str(path))
+        except InputError as exc:  # too few rows, pH not increasing: name the file
+            raise InputError(f"{path}: {exc.field}", exc.value, exc.allowed) from None
 
     @classmethod
     def default(cls) -> ZetaCurve:
