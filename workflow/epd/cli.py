@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
 from . import __version__
 from .errors import InputError, RunInterrupted, SimulationError, UserError, one_line
@@ -56,10 +58,21 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM outside a run's chunks (deck build, analysis), raised like Ctrl-C's KeyboardInterrupt so that
+    it ends the command the same way: one line, exit 143 (the run's driver catches both itself)."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def error_line(exc: BaseException) -> tuple[int, str]:
     """(exit code, one-line message) for an exception that ended a command."""
     if isinstance(exc, RunInterrupted):
         return 128 + exc.signum, one_line(str(exc))
+    if isinstance(exc, Terminated):
+        return 143, "interrupted (SIGTERM)"
     if isinstance(exc, (InputError, UserError)):
         return 2, one_line(str(exc), 600)
     if isinstance(exc, SimulationError):
@@ -89,6 +102,8 @@ def main(argv: list[str] | None = None) -> int:
     argv = [a for a in argv if a != "--debug"]
     parser = build_parser()
     args = parser.parse_args(argv)
+    main_thread = threading.current_thread() is threading.main_thread()  # (a test may call main in a thread)
+    old = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
     try:
         return int(args.func(args) or 0)
     except SystemExit:
@@ -101,6 +116,9 @@ def main(argv: list[str] | None = None) -> int:
             label = "" if isinstance(exc, RunInterrupted) else "error: "
             print(f"epd {args.command}: {label}{line}", file=sys.stderr)
         return code
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, old)
 
 
 if __name__ == "__main__":

@@ -45,6 +45,10 @@ def main(args) -> int:
                             f"({short(', '.join(sorted(entries - ours)))}); choose another folder")
         for stale in entries - {c.DECK_FILE, *deck.files}:  # deck files the new deck does not have
             (folder.path / stale).unlink()
+    except BaseException:
+        folder.abandon()  # refused: no lock file left in a folder this command did not write
+        raise
+    try:
         path = deck.write(folder.path)
     finally:
         folder.unlock()

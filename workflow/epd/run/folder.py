@@ -142,6 +142,7 @@ class RunFolder:
         self.path = Path(path).expanduser().absolute()
         self.option = option
         self._lock_fd: int | None = None
+        self._created = self._made_lock = False  # what abandon() takes back
 
     @property
     def restart_dir(self) -> Path:
@@ -156,6 +157,11 @@ class RunFolder:
         check_path(self.path, self.option)
         if self.path.exists() and not self.path.is_dir():
             raise self._refuse("is a file, not a folder")
+        for parent in self.path.parents:
+            if (parent / RUN_JSON).is_file():
+                raise self._refuse(f"is inside the run folder {short(str(parent))} (it has {RUN_JSON}); a run "
+                                   "folder holds one run: choose a folder outside it")
+        self._created = not self.path.exists()
         try:
             self.path.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -165,6 +171,7 @@ class RunFolder:
 
     def lock(self) -> None:
         """Take the run's exclusive lock (held until :meth:`unlock`); refuse when another run holds it."""
+        made = not (self.path / LOCK_FILE).exists()
         try:
             fd = os.open(self.path / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
         except OSError as exc:
@@ -176,6 +183,19 @@ class RunFolder:
             raise self._refuse("another run is using this folder right now (its lock is held); "
                                "wait for it or choose another folder") from None
         self._lock_fd = fd
+        self._made_lock = made
+
+    def abandon(self) -> None:
+        """Unlock after a refusal, taking back what this claim left: the lock file it created and the
+        folder when it created it (and it is still empty). A refused command leaves no trace."""
+        made_lock, self._made_lock = self._made_lock, False
+        self.unlock()
+        if made_lock:
+            with contextlib.suppress(OSError):
+                (self.path / LOCK_FILE).unlink()
+        if self._created:
+            with contextlib.suppress(OSError):
+                self.path.rmdir()  # only when empty
 
     def unlock(self) -> None:
         if self._lock_fd is not None:

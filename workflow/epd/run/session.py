@@ -100,7 +100,12 @@ def execute(deck, folder, *, steps, progress, comm, chunk_steps, ghost_sync, res
     driver = Driver(deck, rf, comm=comm, progress=progress, chunk_steps=chunk_steps, ghost_sync=ghost_sync,
                      resume=resume)
     try:
-        prepared = _share(driver, lambda: _prepare(deck, rf, steps=steps, resume=resume, overwrite=overwrite))
+        try:
+            prepared = _share(driver, lambda: _prepare(deck, rf, steps=steps, resume=resume, overwrite=overwrite))
+        except BaseException:
+            if driver.rank == 0:
+                rf.abandon()  # refused before anything was written: no lock file left in a folder not ours
+            raise
         run_id, restart, stop, old, note = prepared
         if note and driver.rank == 0:
             print(f"epd run: {note}", file=sys.stderr)
