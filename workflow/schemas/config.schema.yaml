@@ -15,7 +15,7 @@ properties:
     additionalProperties: {type: string, minLength: 1}
     description: your own scene files, name -> path (relative to the working directory)
   steps:
-    oneOf: [{type: "null"}, {type: integer, minimum: 1}]
+    oneOf: [{type: "null"}, {type: integer, minimum: 1, maximum: 10000000000}]
     description: run only this many steps of each single scene (null = the scene's duration)
   resources:
     type: object
@@ -155,7 +155,7 @@ $defs:
         default: null
         description: numerics preset written into every point scene as numerics.preset (null = none)
       steps:
-        oneOf: [{type: "null"}, {type: integer, minimum: 1}]
+        oneOf: [{type: "null"}, {type: integer, minimum: 1, maximum: 10000000000}]
         default: null
         description: run only this many steps (tests); null = each scene's duration
       max_runs:

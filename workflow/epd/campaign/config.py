@@ -97,7 +97,9 @@ def _error(errors):
 
     err = best_match(errors, key=relevance)
     while err is not None and err.context:
-        err = best_match(err.context, key=relevance)
+        # `oneOf: [{type: null}, X]` (an optional key): the value was meant for X, not for null
+        meant = [e for e in err.context if not (e.validator == "type" and e.validator_value == "null")]
+        err = best_match(meant or err.context, key=relevance)
     return err
 
 

@@ -209,6 +209,8 @@ def axis_values(key: str, spec) -> list:
         vals = list(spec["values"])
     elif isinstance(spec, dict):
         start, stop, num = float(spec["start"]), float(spec["stop"]), int(spec["num"])
+        if not (math.isfinite(start) and math.isfinite(stop)):
+            raise InputError(f"axes.{key}", spec, "finite start and stop")
         if spec.get("scale", "linear") == "log":
             if start <= 0 or stop <= 0:
                 raise InputError(f"axes.{key}", spec, "start and stop > 0 for scale: log")
@@ -261,10 +263,16 @@ def resolve_base_scene(base: str, workdir: Path, also: tuple[Path, ...] = ()) ->
 
 
 def _read_yaml(path: Path) -> dict:
+    from ..scene import MAX_SCENE_BYTES, load_yaml
+
+    if path.stat().st_size > MAX_SCENE_BYTES:
+        raise InputError("base_scene", str(path), f"a scene file of at most {MAX_SCENE_BYTES} bytes")
     try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise InputError("base_scene", str(path), f"valid YAML: {str(exc).splitlines()[0]}") from None
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError("base_scene", str(path), "a UTF-8 text YAML file (this one is binary)") from None
+    # the scene's own strict loader: a duplicate key, deep nesting or an alias bomb is refused, as in `epd run`
+    data = load_yaml(text, str(path), field="base_scene")
     if not isinstance(data, dict):
         raise InputError("base_scene", str(path), "a scene mapping")
     return data

@@ -34,6 +34,7 @@ from ..cli import UserError
 from ..errors import InputError
 
 _NEIGHBORS = ("voronoi", "voronoi-unweighted", "cutoff", "nearest")
+MAX_PROFILE_BINS = 100_000  # y-profile bins of one frame (a 1e-300 um width asked for 1e301 of them)
 
 
 def _positive(option):
@@ -269,6 +270,12 @@ def _analysis(args, traj):
         raise UserError(f"--contact-gap: {args.contact_gap!r} is not allowed; a finite number >= 0")
     if not (math.isfinite(args.bound_kT) and args.bound_kT >= 0):
         raise UserError(f"--bound-kT: {args.bound_kT!r} is not allowed; a finite energy >= 0 (kT)")
+    if args.bin_width_um is not None:
+        height_um = float(traj.read(0).box_length_m[1]) * 1e6
+        if height_um / args.bin_width_um > MAX_PROFILE_BINS:
+            raise UserError(f"--bin-width-um: {args.bin_width_um!r} is not allowed; at least "
+                            f"{height_um / MAX_PROFILE_BINS:.3g} um (at most {MAX_PROFILE_BINS} bins over the "
+                            f"box height of {traj.path}, {height_um:.4g} um)")
     settings = DepositSettings(gap_factor=args.contact_gap)
     return DepositAnalysis(
         traj, selection=selection, method=args.method, neighbors=args.neighbors, settings=settings,

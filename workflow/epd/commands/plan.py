@@ -33,8 +33,8 @@ def main(args) -> int:
     from ..campaign.plan import format_plan, orphan_folders, plan_campaign
     from ..errors import InputError, UserError
 
-    if args.ns_per_atom_step is not None and not args.ns_per_atom_step > 0:
-        raise InputError("--ns-per-atom-step", args.ns_per_atom_step, "a number > 0 (ns of CPU per atom-step)")
+    if args.ns_per_atom_step is not None and not 0 < args.ns_per_atom_step < 1e12:
+        raise InputError("--ns-per-atom-step", args.ns_per_atom_step, "a finite number > 0 (ns of CPU per atom-step)")
     if args.cores < 1:
         raise InputError("--cores", args.cores, "an integer >= 1")
     root = Path(args.root)
