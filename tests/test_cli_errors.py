@@ -1,5 +1,10 @@
-"""The catalogue of issue 8 through the real CLI: for each bad input or misuse, the exit code, one line on
-stderr naming the cause (never a traceback), and no file that existed before changed.
+"""The catalogue of issues 8 and 24 through the real CLI: for each bad input or misuse, the exit code, one line
+on stderr naming the cause (never a traceback), no file that existed before changed and no lock file left.
+
+The catalogue is machine-readable: CASES (epd commands: argv, exit code, words of the line), ANALYZE_CASES
+(bad dumps), CONFIG_CASES (bad campaign configs, each refused alike by `epd plan` and by Snakemake) and
+OTHER_CASES (the named tests below: signals, launchers, sizes). docs/integrity.md states their counts, which
+test_the_docs_count_the_catalogue checks.
 
 The runs themselves (interrupts, busy folders, full disks) are in test_signals and test_run_folder; this
 file drives every command with the inputs a careful user tried, one subprocess each.
@@ -7,9 +12,11 @@ file drives every command with the inputs a careful user tried, one subprocess e
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -19,7 +26,10 @@ import pytest
 import yaml
 
 EPD = [sys.executable, "-m", "epd.cli"]
-SCENES = Path(__file__).resolve().parents[1] / "workflow" / "epd" / "scenes"
+REPO = Path(__file__).resolve().parents[1]
+SCENES = REPO / "workflow" / "epd" / "scenes"
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+CORES = len(os.sched_getaffinity(0))
 
 
 def _epd(*args, env=None, timeout=120, cwd=None):
@@ -30,6 +40,85 @@ def _epd(*args, env=None, timeout=120, cwd=None):
 def _snapshot(root: Path) -> dict:
     return {str(p.relative_to(root)): (p.stat().st_size, p.stat().st_mtime_ns, p.read_bytes()[:4096])
             for p in sorted(root.rglob("*")) if p.is_file() and p.name != ".epd.lock"}
+
+
+def _locks(root: Path) -> set[str]:
+    return {str(p.relative_to(root)) for p in root.rglob(".epd.lock")}
+
+
+def _tiny_campaign() -> dict:
+    doc = yaml.safe_load((REPO / "config" / "campaigns" / "tiny.yaml").read_text())
+    campaign = doc["campaigns"]["tiny"]
+    campaign.pop("mpi_points")
+    return campaign
+
+
+def _points(c: dict) -> None:
+    c.pop("axes")
+    c["points"] = [{"label": "a"}, {"label": "b", "suspension.mg_mM": 1.0}]
+
+
+# bad campaign configs: (id, change of the tiny campaign (a function of its dict) or the config's text, words of
+# the line). Each is a file cfg_<id>.yaml of the work folder; `epd plan` (CASES) and `snakemake -n`
+# (test_snakemake_refuses_the_bad_configs_with_the_same_line) must give the same line.
+_DUPLICATE = """scenes: []
+campaigns:
+  tiny:
+    base_scene: config/scenes/tiny.yaml
+    axes:
+      suspension.mg_mM: [0.02, 3.5]
+      suspension.mg_mM: [0.1]
+    seeds: [1]
+"""
+CONFIG_CASES = [
+    ("duplicate-axis", _DUPLICATE, ["line 7", "duplicate key 'suspension.mg_mM' (first at line 6)"]),
+    ("set-and-axis", lambda c: c.update(set={"suspension.mg_mM": 1.0}),
+     ["set.suspension.mg_mM: 1.0", "a key not also given by axes"]),
+    ("set-holds-an-axis", lambda c: c.update(set={"suspension": {"mg_mM": 1.0}}),
+     ["set.suspension", "axes set suspension.mg_mM"]),
+    ("points-set-one-key-twice", lambda c: (_points(c), c["points"].append({"suspension": {"ph0": 3}, "suspension.ph0": 4})),
+     ["points.suspension.ph0", "inside another key"]),
+    ("seeds-empty", lambda c: c.update(seeds=[]), ["campaigns.tiny.seeds: []", "at least 1 item"]),
+    ("seeds-negative", lambda c: c.update(seeds=[-1]), ["campaigns.tiny.seeds[0]: -1", ">= 1"]),
+    ("seeds-string", lambda c: c.update(seeds=["a"]), ["campaigns.tiny.seeds[0]: 'a'", "of type integer"]),
+    ("seeds-float", lambda c: c.update(seeds=[1.0]), ["seeds: [1.0]", "a non-empty list of integers"]),
+    ("seeds-twice", lambda c: c.update(seeds=[1, 1]), ["seeds: [1, 1]", "distinct seeds"]),
+    ("axis-empty", lambda c: c.update(axes={"suspension.mg_mM": []}),
+     ["campaigns.tiny.axes.suspension.mg_mM: []", "at least 1 item"]),
+    ("axis-values-empty", lambda c: c.update(axes={"suspension.mg_mM": {"values": []}}),
+     ["axes.suspension.mg_mM.values: []", "at least 1 item"]),
+    ("million-points", lambda c: c.update(axes={"suspension.mg_mM": {"start": 0.01, "stop": 10, "num": 1000},
+                                                "domain.suspension.fraction": {"start": 0.1, "stop": 0.3, "num": 1000}}),
+     ["1000 x 1000 points x 2 seeds = 2000000 runs", "at most max_runs = 1000 runs"]),
+    ("max-runs-zero", lambda c: c.update(max_runs=0), ["campaigns.tiny.max_runs: 0", ">= 1"]),
+    ("axis-num-zero", lambda c: c.update(axes={"suspension.mg_mM": {"start": 1, "stop": 2, "num": 0}}),
+     ["axes.suspension.mg_mM.num: 0", ">= 1"]),
+    ("axis-infinite-start", lambda c: c.update(axes={"suspension.mg_mM": {"start": float("inf"), "stop": 2, "num": 3}}),
+     ["axes.suspension.mg_mM", "finite start and stop"]),
+    ("log-axis-from-zero", lambda c: c.update(axes={"suspension.mg_mM": {"start": 0, "stop": 2, "num": 3, "scale": "log"}}),
+     ["axes.suspension.mg_mM", "start and stop > 0 for scale: log"]),
+    ("axis-not-a-scene-key", lambda c: c.update(axes={"suspension.bogus": [1, 2]}),
+     ["point (suspension.bogus=1)", "unknown key"]),
+    ("axis-value-out-of-range", lambda c: c.update(axes={"suspension.mg_mM": [1.0, 1e9]}),
+     ["point (suspension.mg_mM=1000000000.0)", "0 <= x <= 1000 mM"]),
+    ("unknown-key", lambda c: c.update(bogus=1), ["campaigns.tiny.bogus", "known keys only"]),
+    ("preset-unknown", lambda c: c.update(preset="bogus"), ["campaigns.tiny.preset: 'bogus'", "one of fast, balanced"]),
+    ("steps-huge", lambda c: c.update(steps=10**30), ["campaigns.tiny.steps", "<= 10000000000"]),
+    ("tasks-zero", lambda c: c.update(tasks=0), ["campaigns.tiny.tasks: 0", ">= 1"]),
+    ("reserved-key", lambda c: c.update(set={"numerics.seed": 3}), ["numerics.seed", "not a campaign key"]),
+    ("label-twice", lambda c: (_points(c), c["points"][1].update(label="a")), ["points[1].label: 'a'", "distinct labels"]),
+    ("point-seed-not-the-campaigns", lambda c: (_points(c), c["points"][1].update(label="b", seeds=[7])),
+     ["points[1].seeds: [7]", "seeds of the campaign's [1, 2]"]),
+    ("mpi-point-not-an-axis", lambda c: c.update(mpi_points=[{"suspension.ph0": 3}]),
+     ["mpi_points.suspension.ph0: 3", "a key of axes"]),
+    ("base-scene-missing", lambda c: c.update(base_scene="nope.yaml"), ["base_scene: 'nope.yaml'", "existing scene"]),
+    ("base-scene-nested-deep", lambda c: c.update(base_scene="deep.yaml"),
+     ["base_scene", "deep.yaml", "nested deeper than 64 levels"]),
+    ("base-scene-duplicate-key", lambda c: c.update(base_scene="duplicate.yaml"),
+     ["base_scene", "duplicate key 'process'"]),
+    ("base-scene-binary", lambda c: c.update(base_scene="binary.yaml"), ["base_scene", "binary"]),
+    ("campaign-null", lambda c: c.clear(), ["campaigns.tiny: None", "of type object"]),
+]
 
 
 def _scene_text(name: str) -> str:
@@ -80,6 +169,29 @@ def work(tmp_path_factory):
     nan = (w / "run" / "dump.lammpstrj").read_text().splitlines()
     nan[-1] = " ".join(["nan" if i in (2, 3) else v for i, v in enumerate(nan[-1].split())])
     (w / "nan.lammpstrj").write_text("\n".join(nan) + "\n")
+    # issue 24
+    (w / "deep.yaml").write_text("name: deep\nx: " + "[" * 10_000 + "]" * 10_000 + "\n")
+    for tag, row in (("inf", "inf,30"), ("1e300", "1e300,30"), ("m1e300", "-1e300,30"), ("zeta1e300", "5,1e300")):
+        (w / f"zeta_{tag}.csv").write_text(f"pH,zeta_mV\n2,40\n{row}\n9,-20\n")
+        (w / f"zeta_{tag}.yaml").write_text(two.replace("particles:", f"particles:\n  zeta_csv: {w / f'zeta_{tag}.csv'}", 1))
+    head = (w / "run" / "dump.lammpstrj").read_text().splitlines()[:9]
+    head[3] = "0"
+    (w / "zero_atoms.lammpstrj").write_text("\n".join(head) + "\n")
+    (w / "dump.lammpstrj.gz").write_bytes(gzip.compress((w / "run" / "dump.lammpstrj").read_bytes()))
+    (w / "foreign").mkdir()
+    (w / "foreign" / "notes.txt").write_text("the user's own file\n")
+    proc = _epd("analyze", w / "run" / "dump.lammpstrj", "-o", w / "analysis")
+    assert proc.returncode == 0, proc.stderr
+    (w / "config" / "scenes").mkdir(parents=True)
+    shutil.copy(REPO / "config" / "scenes" / "tiny.yaml", w / "config" / "scenes" / "tiny.yaml")
+    for name, change, _ in CONFIG_CASES:
+        if isinstance(change, str):
+            text = change
+        else:
+            campaign = _tiny_campaign()
+            change(campaign)
+            text = yaml.safe_dump({"scenes": [], "campaigns": {"tiny": campaign or None}}, sort_keys=False)
+        (w / f"cfg_{name}.yaml").write_text(text)
     return w
 
 
@@ -141,6 +253,46 @@ CASES = [
     ("plan-rate-negative", ["plan", "{w}/campaigns.yaml", "--ns-per-atom-step", "-1"], 2, ["--ns-per-atom-step", "> 0"]),
     ("plan-cores-zero", ["plan", "{w}/campaigns.yaml", "--cores", "0"], 2, ["--cores", ">= 1"]),
     ("plan-root-missing", ["plan", "{w}/campaigns.yaml", "--root", "{w}/missing"], 2, ["--root", "existing folder"]),
+    ("plan-rate-infinite", ["plan", "{w}/campaigns.yaml", "--ns-per-atom-step", "inf"], 2,
+     ["--ns-per-atom-step", "finite"]),
+    # issue 24: scenes and their files
+    ("scene-nested-10000-deep", ["deck", "{w}/deep.yaml", "-o", "{w}/new"], 2,
+     ["deep.yaml", "(line 2): nested deeper than 64 levels"]),
+    ("run-scene-nested-10000-deep", ["run", "{w}/deep.yaml", "-o", "{w}/new"], 2, ["nested deeper than 64 levels"]),
+    ("zeta-csv-ph-inf", ["deck", "{w}/zeta_inf.yaml", "-o", "{w}/new"], 2,
+     ["particles.zeta_csv", "zeta_inf.csv: line 3: pH", "from 0 to 14 (not inf)"]),
+    ("zeta-csv-ph-1e300", ["deck", "{w}/zeta_1e300.yaml", "-o", "{w}/new"], 2,
+     ["zeta_1e300.csv: line 3: pH", "(not 1e300)"]),
+    ("zeta-csv-ph-minus-1e300", ["deck", "{w}/zeta_m1e300.yaml", "-o", "{w}/new"], 2,
+     ["zeta_m1e300.csv: line 3: pH", "(not -1e300)"]),
+    ("zeta-csv-zeta-1e300", ["run", "{w}/zeta_zeta1e300.yaml", "-o", "{w}/new"], 2,
+     ["zeta_zeta1e300.csv: line 3: zeta_mV", "+-300 mV (not 1e300)"]),
+    # issue 24: dumps
+    ("analyze-zero-atoms", ["analyze", "{w}/zero_atoms.lammpstrj"], 2, ["zero_atoms.lammpstrj", "frame 0: 0 atoms"]),
+    ("analyze-gzip", ["analyze", "{w}/dump.lammpstrj.gz"], 2, ["dump.lammpstrj.gz", "a gzip-compressed file"]),
+    ("analyze-bin-width-1e-300", ["analyze", "{w}/run/dump.lammpstrj", "--bin-width-um", "1e-300"], 2,
+     ["--bin-width-um", "at most 100000 bins"]),
+    # issue 24: output folders (never overwritten, no run inside a run, no lock left behind)
+    ("analyze-o-foreign-folder", ["analyze", "{w}/run/dump.lammpstrj", "-o", "{w}/foreign"], 2,
+     ["notes.txt", "which epd analyze did not write"]),
+    ("analyze-o-previous-analysis", ["analyze", "{w}/run/dump.lammpstrj", "-o", "{w}/analysis"], 2,
+     ["holds a previous analysis", "frames.csv", "pass --overwrite"]),
+    ("analyze-o-run-folder-overwrite", ["analyze", "{w}/run/dump.lammpstrj", "-o", "{w}/run", "--overwrite"], 2,
+     ["run.json", "which epd analyze did not write"]),
+    ("analyze-overwrite-without-o", ["analyze", "{w}/run/dump.lammpstrj", "--overwrite"], 2, ["--overwrite", "-o DIR"]),
+    ("run-o-inside-run", ["run", "two_particles", "-o", "{w}/run/sub", "--steps", "10"], 2,
+     ["run/sub", "is inside the run folder", "it has run.json"]),
+    ("deck-o-inside-run", ["deck", "two_particles", "-o", "{w}/run/restart/sub"], 2, ["is inside the run folder"]),
+    ("run-o-foreign-folder", ["run", "two_particles", "-o", "{w}/foreign", "--steps", "10"], 2, ["is not empty"]),
+    ("deck-o-foreign-folder", ["deck", "two_particles", "-o", "{w}/foreign"], 2, ["is not empty"]),
+    ("resume-a-foreign-folder", ["run", "--resume", "{w}/foreign"], 2, ["--resume", "run folder"]),
+    # issue 24: bounded launches
+    ("np-above-cores", ["run", "two_particles", "-o", "{w}/new", "--np", str(CORES + 1)], 2,
+     [f"--np: {CORES + 1} is not allowed", f"at most {CORES} ranks", "cores"]),
+    ("np-above-slurm-tasks", ["run", "two_particles", "-o", "{w}/new", "--np", "2"], 2,
+     ["--np: 2 is not allowed", "at most 1 ranks", "SLURM_NTASKS=1"], {"SLURM_JOB_ID": "7", "SLURM_NTASKS": "1"}),
+    *[(f"plan-config-{name}", ["plan", f"{{w}}/cfg_{name}.yaml", "--root", "{w}"], 2, words)
+      for name, _, words in CONFIG_CASES],
     # usage
     ("run-no-args", ["run"], 2, ["epd run"]),
     ("unknown-command", ["frobnicate"], 2, ["invalid choice"]),
@@ -159,7 +311,7 @@ ANALYZE_CASES = [
 
 
 def _check(work, argv, env=None):
-    before = _snapshot(work)
+    before, locks = _snapshot(work), _locks(work)
     t0 = time.monotonic()
     proc = _epd(*[a.format(w=work) for a in argv], env=env)
     elapsed = time.monotonic() - t0
@@ -169,13 +321,15 @@ def _check(work, argv, env=None):
     assert len(lines) == 1, proc.stderr[-3000:]
     assert len(lines[0]) < 700, f"{len(lines[0])} characters"
     assert _snapshot(work) == before, "a file that existed before changed"
+    assert _locks(work) == locks, f"a refused command left a lock file: {sorted(_locks(work) - locks)}"
     assert not (work / "new").exists() and not (work / "missing").exists(), "nothing is created on refusal"
     return proc, lines[0], elapsed
 
 
-@pytest.mark.parametrize(("argv", "code", "words"), [c[1:] for c in CASES], ids=[c[0] for c in CASES])
-def test_catalogue(work, argv, code, words):
-    proc, line, elapsed = _check(work, argv)
+@pytest.mark.parametrize(("argv", "code", "words", "env"), [(*c[1:4], c[4] if len(c) > 4 else None) for c in CASES],
+                         ids=[c[0] for c in CASES])
+def test_catalogue(work, argv, code, words, env):
+    proc, line, elapsed = _check(work, argv, env=env)
     assert proc.returncode == code, line
     assert line.startswith("epd") and "error:" in line, line
     for w in words:
@@ -231,3 +385,186 @@ def test_launcher_that_epd_cannot_join_is_refused(work):
     proc = _epd("run", "two_particles", "-o", work / "new", "--steps", "10",
                 env={"PMI_SIZE": "2", "PMI_RANK": "1"})
     assert proc.returncode == 2 and proc.stderr == ""
+
+
+# -- issue 24: the cases that are not one refused command line ------------------------------------------------
+
+def _plan_core(line: str, config: Path) -> str:
+    """What `epd plan` says without its prefix and the config file's name: the part Snakemake must say too."""
+    core = line.removeprefix("epd plan: error: ")
+    return core.removeprefix(f"{config}: ")
+
+
+def _snakemake_dry_run(workdir: Path, config: Path):
+    cmd = [str(SNAKEMAKE), "--snakefile", str(REPO / "Snakefile"), "--directory", str(workdir), "--cores", "1",
+           "--configfile", str(config), "-n"]
+    return _measured(cmd, cwd=workdir)
+
+
+def _measured(cmd, cwd=None, env=None):
+    """(exit code, stdout + stderr, wall s, peak RSS MB) of one process, its own rusage (os.wait4)."""
+    t0 = time.monotonic()
+    with subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          env={**os.environ, **(env or {})}) as proc:
+        out = proc.stdout.read()
+        _, status, usage = os.wait4(proc.pid, 0)
+        proc.returncode = os.waitstatus_to_exitcode(status)
+    return proc.returncode, out, time.monotonic() - t0, usage.ru_maxrss / 1024
+
+
+@pytest.fixture(scope="module")
+def sm_work(work, tmp_path_factory):
+    """A working directory for Snakemake (its .snakemake/ stays out of the catalogue's folder): the configs and
+    the base scenes they name."""
+    w = tmp_path_factory.mktemp("snakemake")
+    shutil.copytree(work / "config", w / "config")
+    for p in [*work.glob("cfg_*.yaml"), work / "deep.yaml", work / "duplicate.yaml", work / "binary.yaml"]:
+        shutil.copy(p, w / p.name)
+    return w
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "words"), [(c[0], c[2]) for c in CONFIG_CASES], ids=[c[0] for c in CONFIG_CASES])
+def test_snakemake_refuses_the_bad_configs_with_the_same_line(sm_work, name, words):
+    config = sm_work / f"cfg_{name}.yaml"
+    plan = _epd("plan", config, "--root", sm_work)
+    assert plan.returncode == 2, plan.stderr
+    core = _plan_core(plan.stderr.strip(), config)
+    code, out, _, _ = _snakemake_dry_run(sm_work, config)
+    assert code != 0, out[-3000:]
+    assert f"config: {core}" in out, f"epd plan: {core}\nsnakemake:\n{out[-3000:]}"
+    assert "Traceback" not in out and "AttributeError" not in out and "jsonschema" not in out, out[-3000:]
+    for w in words:
+        assert w in core
+
+
+def test_a_million_points_are_refused_before_anything_is_expanded(work):
+    """1000 x 1000 points (issue 24: `epd plan` over 60 s and 717 MB): the campaign loader refuses them within a
+    second and a few MB, and `epd plan` as fast and as small as a config the schema refuses, side by side."""
+    import tracemalloc
+
+    from epd.campaign import load_campaign
+    from epd.errors import InputError
+
+    spec = yaml.safe_load((work / "cfg_million-points.yaml").read_text())["campaigns"]["tiny"]
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match="2000000 runs"):
+        load_campaign("tiny", spec, workdir=work)
+    elapsed = time.perf_counter() - t0
+    peak_mb = tracemalloc.get_traced_memory()[1] / 2**20
+    tracemalloc.stop()
+    assert elapsed < 1.0 and peak_mb < 5.0, (elapsed, peak_mb)
+
+    million = work / "cfg_million-points.yaml"
+    baseline = work / "cfg_seeds-empty.yaml"  # refused by the schema, nothing loaded
+    runs: dict[Path, list] = {}
+    for config in (baseline, million) * 3:
+        code, out, wall, rss = _measured([*EPD, "plan", str(config), "--root", str(work)])
+        assert code == 2 and "Traceback" not in out, out[-2000:]
+        runs.setdefault(config, []).append((wall, rss))
+    wall_base, rss_base = min(w for w, _ in runs[baseline]), min(r for _, r in runs[baseline])
+    wall, rss = min(w for w, _ in runs[million]), max(r for _, r in runs[million])
+    # generous bounds on a shared, loaded machine (an interpreter start alone took 1-5 s there)
+    assert wall - wall_base < 3.0, (wall, wall_base)
+    assert rss - rss_base < 5.0, (rss, rss_base)
+    assert wall < 60 and rss < 300, (wall, rss)
+
+
+@pytest.mark.slow
+def test_snakemake_refuses_a_million_points_before_anything_is_expanded(sm_work):
+    """`snakemake -n` of 1000 x 1000 points (issue 24: 1.2 GB and 120 s): as fast and small as a refused schema."""
+    runs = {}
+    for name in ("seeds-empty", "million-points", "seeds-empty", "million-points"):
+        code, out, wall, rss = _snakemake_dry_run(sm_work, sm_work / f"cfg_{name}.yaml")
+        assert code != 0, out[-2000:]
+        assert ("max_runs = 1000" if name == "million-points" else "seeds: []") in out, out[-2000:]
+        runs.setdefault(name, []).append((wall, rss))
+    wall_base, rss_base = min(w for w, _ in runs["seeds-empty"]), min(r for _, r in runs["seeds-empty"])
+    wall, rss = min(w for w, _ in runs["million-points"]), max(r for _, r in runs["million-points"])
+    assert wall - wall_base < 5.0, (wall, wall_base)
+    assert rss - rss_base < 10.0, (rss, rss_base)
+    assert wall < 120 and rss < 500, (wall, rss)
+
+
+@pytest.mark.lammps
+def test_sigterm_during_the_deck_build_is_one_line(tmp_path):
+    """SIGTERM while the tables are computed (a fresh cache: several seconds) ends like Ctrl-C: one line, 143."""
+    proc = subprocess.Popen([*EPD, "deck", "paper_stable", "-o", str(tmp_path / "deck")], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env={**os.environ, "EPD_CACHE_DIR": str(tmp_path / "c")})
+    time.sleep(1.5)
+    assert proc.poll() is None, "the deck was built before the signal: the test needs a longer build"
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err
+    assert err.strip().splitlines() == ["epd deck: error: interrupted (SIGTERM)"], err
+    assert not (tmp_path / "deck").exists()
+
+
+def test_a_foreign_dump_says_t_c_is_unknown(work, tmp_path):
+    """Without run.json or interaction options no pair is known to be bound: t_c is unknown, not 'not reached'."""
+    shutil.copy(work / "run" / "dump.lammpstrj", tmp_path / "foreign.lammpstrj")
+    proc = _epd("analyze", tmp_path / "foreign.lammpstrj")
+    assert proc.returncode == 0, proc.stderr
+    last = proc.stdout.strip().splitlines()[-1]
+    assert "t_c" in last and "unknown (no interaction parameters" in last and "not reached" not in last, last
+    proc = _epd("analyze", tmp_path / "foreign.lammpstrj", "--zeta-mV", "30", "--debye-length-nm", "10")
+    assert proc.returncode == 0 and proc.stdout.strip().splitlines()[-1].endswith("not reached"), proc.stdout
+
+
+def test_more_ranks_than_cores_under_mpirun_are_refused(work):
+    """The campaign's MPI path (mpirun -n N epd run): N ranks on a node of fewer cores stop before LAMMPS starts."""
+    from epd.lammps_runtime import mpi_environment, venv_lib_dir
+
+    mpirun = venv_lib_dir().parent / "bin" / "mpirun"
+    before, locks = _snapshot(work), _locks(work)
+    proc = subprocess.run([str(mpirun), "-np", str(CORES + 1), *EPD, "run", "two_particles", "-o",
+                           str(work / "new"), "--steps", "10"], capture_output=True, text=True, timeout=120,
+                          env={**os.environ, **mpi_environment()}, check=False)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr[-2000:]
+    assert f"launched as {CORES + 1} ranks on this node (MPI_LOCALNRANKS={CORES + 1})" in lines[0], lines[0]
+    assert f"at most {CORES} can run at once" in lines[0], lines[0]
+    assert not (work / "new").exists() and _snapshot(work) == before and _locks(work) == locks
+
+
+def test_analyze_overwrite_replaces_only_its_own_previous_analysis(work, tmp_path):
+    """--overwrite removes the previous analysis (also its per-dump sub-folders: no stale table is left)."""
+    dump = work / "run" / "dump.lammpstrj"
+    out = tmp_path / "a"
+    assert _epd("analyze", dump, dump, "-o", out).returncode == 0
+    assert sorted(p.name for p in out.iterdir()) == ["run_dump", "run_dump_2"]
+    proc = _epd("analyze", dump, "-o", out, "--overwrite")
+    assert proc.returncode == 0, proc.stderr
+    assert f"-o {out}: --overwrite removed the previous analysis (12 files)" in proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["analysis.json", "bonds.csv", "clusters.csv", "frames.csv", "particles.csv", "profiles.csv"])
+    assert json.loads((out / "analysis.json").read_text())["n_frames"] == 2
+
+
+OTHER_CASES = [
+    "test_debug_shows_the_traceback",
+    "test_output_on_a_read_only_filesystem",
+    "test_launcher_that_epd_cannot_join_is_refused",
+    "test_snakemake_refuses_the_bad_configs_with_the_same_line",
+    "test_a_million_points_are_refused_before_anything_is_expanded",
+    "test_snakemake_refuses_a_million_points_before_anything_is_expanded",
+    "test_sigterm_during_the_deck_build_is_one_line",
+    "test_a_foreign_dump_says_t_c_is_unknown",
+    "test_more_ranks_than_cores_under_mpirun_are_refused",
+    "test_analyze_overwrite_replaces_only_its_own_previous_analysis",
+]
+
+
+def test_the_docs_count_the_catalogue():
+    """docs/integrity.md states the size of each list of the catalogue; the lists are the source."""
+    import re
+
+    text = (REPO / "docs" / "integrity.md").read_text()
+    section = text.split("## Catalogue of hostile inputs", 1)[1].split("\n## ", 1)[0]
+    stated = {m.group(1): int(m.group(2)) for m in re.finditer(r"^\| `(\w+)` \| (\d+) \|", section, re.M)}
+    lists = {"CASES": CASES, "ANALYZE_CASES": ANALYZE_CASES, "CONFIG_CASES": CONFIG_CASES, "OTHER_CASES": OTHER_CASES}
+    assert stated == {k: len(v) for k, v in lists.items()}
+    total = re.search(r"(\d+) cases in all", section)
+    assert total is not None and int(total.group(1)) == sum(map(len, lists.values()))
+    assert all(name in globals() for name in OTHER_CASES)
