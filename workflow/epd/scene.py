@@ -522,6 +522,8 @@ class _StrictLoader(yaml.SafeLoader):
     def construct_mapping(self, node, deep=False):
         seen: dict[Any, Any] = {}
         for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue  # `<<: *anchor` merges defaults that the mapping's own keys may override
             key = self.construct_object(key_node, deep=True)
             try:
                 hash(key)

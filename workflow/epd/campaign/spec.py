@@ -424,14 +424,16 @@ def _overlaps(a: str, b: str) -> bool:
 
 
 def _check_set_once(spec: dict, combos: list[dict]) -> None:
-    """Refuse a scene key that ``set:`` and an axis (or a point) both give: one of them would win silently."""
-    fixed = list(spec.get("set") or {})
-    varied = list(dict.fromkeys(k for c in combos for k in c))
+    """Refuse a ``set:`` value that no point runs with: a key an axis also gives (the axis wins silently at
+    every point), or one that every explicit point overrides (a point's own value is how ``points:`` campaigns
+    vary a key from a common default, which the points that do not name it keep). Refuse also a point or grid
+    giving one key twice (a key and a mapping holding it)."""
     where = "axes" if "axes" in spec else "points"
-    for k in varied:
-        for f in fixed:
-            if _overlaps(k, f):
-                raise InputError(f"set.{f}", spec["set"][f], f"a key not also given by {where} ({where} set {k})")
+    for f in spec.get("set") or {}:
+        over = [next((k for k in c if _overlaps(k, f)), None) for c in combos]
+        if combos and all(over):
+            raise InputError(f"set.{f}", spec["set"][f], f"a key not also given by {where} ({where} set {over[0]}"
+                             + (" at every point" if where == "points" else "") + ")")
     for c in combos[:1] if where == "axes" else combos:
         keys = list(c)
         for i, k in enumerate(keys):
