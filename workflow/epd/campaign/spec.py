@@ -209,11 +209,12 @@ def axis_values(key: str, spec) -> list:
         vals = list(spec["values"])
     elif isinstance(spec, dict):
         start, stop, num = float(spec["start"]), float(spec["stop"]), int(spec["num"])
+        # the value quoted is start and stop only: Snakemake's validate adds the schema's defaults to the spec
         if not (math.isfinite(start) and math.isfinite(stop)):
-            raise InputError(f"axes.{key}", spec, "finite start and stop")
+            raise InputError(f"axes.{key}", {"start": start, "stop": stop}, "finite start and stop")
         if spec.get("scale", "linear") == "log":
             if start <= 0 or stop <= 0:
-                raise InputError(f"axes.{key}", spec, "start and stop > 0 for scale: log")
+                raise InputError(f"axes.{key}", {"start": start, "stop": stop}, "start and stop > 0 for scale: log")
             vals = np.geomspace(start, stop, num)
         else:
             vals = np.linspace(start, stop, num)
