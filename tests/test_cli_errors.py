@@ -180,6 +180,13 @@ def work(tmp_path_factory):
     head = (w / "run" / "dump.lammpstrj").read_text().splitlines()[:9]
     head[3] = "0"
     (w / "zero_atoms.lammpstrj").write_text("\n".join(head) + "\n")
+    head[3] = "-3"
+    (w / "negative_atoms.lammpstrj").write_text("\n".join(head) + "\n")
+    frame = (w / "run" / "dump.lammpstrj").read_text().splitlines()[:11]  # the first frame: 2 atoms
+    (w / "duplicate_ids.lammpstrj").write_text("\n".join([*frame[:10], "1" + frame[10][1:]]) + "\n")
+    far = frame[9].split()
+    far[2] = "1e300"
+    (w / "far_atom.lammpstrj").write_text("\n".join([*frame[:9], " ".join(far), frame[10]]) + "\n")
     (w / "dump.lammpstrj.gz").write_bytes(gzip.compress((w / "run" / "dump.lammpstrj").read_bytes()))
     (w / "foreign").mkdir()
     (w / "foreign" / "notes.txt").write_text("the user's own file\n")
@@ -273,6 +280,11 @@ CASES = [
     # issue 24: dumps
     ("analyze-zero-atoms", ["analyze", "{w}/zero_atoms.lammpstrj"], 2, ["zero_atoms.lammpstrj", "frame 0: 0 atoms"]),
     ("analyze-gzip", ["analyze", "{w}/dump.lammpstrj.gz"], 2, ["dump.lammpstrj.gz", "a gzip-compressed file"]),
+    ("analyze-negative-atoms", ["analyze", "{w}/negative_atoms.lammpstrj"], 2, ["frame 0: -3 atoms"]),
+    ("analyze-duplicate-ids", ["analyze", "{w}/duplicate_ids.lammpstrj"], 2,
+     ["dump atom ids: 'id 1 on 2 atoms'", "distinct ids", "duplicate_ids.lammpstrj"]),
+    ("analyze-coordinate-1e300", ["analyze", "{w}/far_atom.lammpstrj"], 2,
+     ["far_atom.lammpstrj", "frame 0: non-finite coordinates"]),
     ("analyze-bin-width-1e-300", ["analyze", "{w}/run/dump.lammpstrj", "--bin-width-um", "1e-300"], 2,
      ["--bin-width-um", "at most 100000 bins"]),
     # issue 24: output folders (never overwritten, no run inside a run, no lock left behind)

@@ -381,6 +381,8 @@ def _universe(path: Path, columns: list[str]):
         # mass column); masses are not used here. Only that message is silenced.
         warnings.filterwarnings("ignore", message="Guessed all Masses to 1.0", category=UserWarning)
         warnings.filterwarnings("ignore", message="Set all atom types to 1", category=UserWarning)
+        # float32 positions: 1e300 overflows to inf, which the frame check refuses with the file's name
+        warnings.filterwarnings("ignore", message="overflow encountered", category=RuntimeWarning)
         # dt=1.0 only silences "Reader has no dt information"; time is step * dt_s, computed here.
         return mda.Universe(str(path), format="LAMMPSDUMP", topology_format="LAMMPSDUMP",
                             additional_columns=columns or None, dt=1.0)
@@ -522,6 +524,10 @@ class DumpTrajectory:
         if self.universe is not None:
             self.ids = np.asarray(self.universe.atoms.ids)
             self.types = np.asarray(self.universe.atoms.types)
+            ids, counts = np.unique(self.ids, return_counts=True)
+            if ids.size != self.ids.size:  # bonds, clusters and tables are by id: two atoms of one id mix
+                raise InputError("dump atom ids", f"id {ids[counts > 1][0]} on {counts.max()} atoms",
+                                 f"distinct ids (frame 0 of {self.path} repeats {int((counts > 1).sum())} of them)")
         else:
             self.ids = self.types = None
 
@@ -581,7 +587,10 @@ class DumpTrajectory:
             raise IndexError(f"frame {k} out of range 0..{self.n_frames - 1}")
         step = int(self._scan.steps[k])
         try:
-            ts = self.universe.trajectory[k]
+            with warnings.catch_warnings():
+                # MDAnalysis keeps float32 positions: 1e300 overflows to inf there, refused below by name
+                warnings.filterwarnings("ignore", message="overflow encountered", category=RuntimeWarning)
+                ts = self.universe.trajectory[k]
             pos = np.array(ts.positions, dtype=float)
             data = {c: np.array(ts.data[c], dtype=float) for c in self._read_columns}
         except Exception as exc:  # any parse error inside the frame
