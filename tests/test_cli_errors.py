@@ -557,11 +557,11 @@ def test_analyze_overwrite_replaces_only_its_own_previous_analysis(work, tmp_pat
     assert json.loads((out / "analysis.json").read_text())["n_frames"] == 2
 
 
+# the named tests (CONFIG_CASES are counted by their own list: they parametrise the Snakemake test)
 OTHER_CASES = [
     "test_debug_shows_the_traceback",
     "test_output_on_a_read_only_filesystem",
     "test_launcher_that_epd_cannot_join_is_refused",
-    "test_snakemake_refuses_the_bad_configs_with_the_same_line",
     "test_a_million_points_are_refused_before_anything_is_expanded",
     "test_snakemake_refuses_a_million_points_before_anything_is_expanded",
     "test_sigterm_during_the_deck_build_is_one_line",
