@@ -14,6 +14,8 @@ A campaign is one mapping in the workflow config (``config["campaigns"][name]``;
                                           # scene's values of the preset's keys (set/axes/points still win)
       tasks: 1                            # MPI tasks per run (optional; default 1)
       mpi_points: [{suspension.mg_mM: 0.5}]   # points run on mpi_tasks tasks (optional)
+      max_runs: 1000                      # points x seeds allowed, checked before expanding (optional;
+                                          # epd.campaign.config.MAX_RUNS when absent)
 
 Instead of ``axes``, a campaign may list its points explicitly (``points:``), for scenes that differ
 in several keys at once (the paper's Fig. 3 triplet)::
