@@ -15,7 +15,7 @@ properties:
     additionalProperties: {type: string, minLength: 1}
     description: your own scene files, name -> path (relative to the working directory)
   steps:
-    oneOf: [{type: "null"}, {type: integer, minimum: 1}]
+    oneOf: [{type: "null"}, {type: integer, minimum: 1, maximum: 10000000000}]
     description: run only this many steps of each single scene (null = the scene's duration)
   resources:
     type: object
@@ -155,9 +155,14 @@ $defs:
         default: null
         description: numerics preset written into every point scene as numerics.preset (null = none)
       steps:
-        oneOf: [{type: "null"}, {type: integer, minimum: 1}]
+        oneOf: [{type: "null"}, {type: integer, minimum: 1, maximum: 10000000000}]
         default: null
         description: run only this many steps (tests); null = each scene's duration
+      max_runs:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        description: "bound on points x seeds, checked before expanding (default 1000; raise it on purpose)"
       tasks: {type: integer, minimum: 1, default: 1, description: MPI tasks of every run}
       mpi_tasks: {type: integer, minimum: 2, default: 2, description: MPI tasks of the runs in mpi_points}
       mpi_points:

@@ -14,6 +14,8 @@ A campaign is one mapping in the workflow config (``config["campaigns"][name]``;
                                           # scene's values of the preset's keys (set/axes/points still win)
       tasks: 1                            # MPI tasks per run (optional; default 1)
       mpi_points: [{suspension.mg_mM: 0.5}]   # points run on mpi_tasks tasks (optional)
+      max_runs: 1000                      # points x seeds allowed, checked before expanding (optional;
+                                          # epd.campaign.config.MAX_RUNS when absent)
 
 Instead of ``axes``, a campaign may list its points explicitly (``points:``), for scenes that differ
 in several keys at once (the paper's Fig. 3 triplet)::
@@ -58,6 +60,7 @@ import yaml
 
 from ..errors import InputError
 from ..scene import NAME_RE, SCENES_DIR, canonical_json, scene_from_dict
+from .config import check_campaign_size
 
 #: keys a campaign never sets through axes/set: they are the campaign's own
 RESERVED_KEYS = ("name", "description", "numerics.seed", "numerics.preset")
@@ -209,9 +212,12 @@ def axis_values(key: str, spec) -> list:
         vals = list(spec["values"])
     elif isinstance(spec, dict):
         start, stop, num = float(spec["start"]), float(spec["stop"]), int(spec["num"])
+        # the value quoted is start and stop only: Snakemake's validate adds the schema's defaults to the spec
+        if not (math.isfinite(start) and math.isfinite(stop)):
+            raise InputError(f"axes.{key}", {"start": start, "stop": stop}, "finite start and stop")
         if spec.get("scale", "linear") == "log":
             if start <= 0 or stop <= 0:
-                raise InputError(f"axes.{key}", spec, "start and stop > 0 for scale: log")
+                raise InputError(f"axes.{key}", {"start": start, "stop": stop}, "start and stop > 0 for scale: log")
             vals = np.geomspace(start, stop, num)
         else:
             vals = np.linspace(start, stop, num)
@@ -271,10 +277,16 @@ def resolve_base_scene(base: str, workdir: Path, also: tuple[Path, ...] = ()) ->
 
 
 def _read_yaml(path: Path) -> dict:
+    from ..scene import MAX_SCENE_BYTES, load_yaml
+
+    if path.stat().st_size > MAX_SCENE_BYTES:
+        raise InputError("base_scene", str(path), f"a scene file of at most {MAX_SCENE_BYTES} bytes")
     try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise InputError("base_scene", str(path), f"valid YAML: {str(exc).splitlines()[0]}") from None
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError("base_scene", str(path), "a UTF-8 text YAML file (this one is binary)") from None
+    # the scene's own strict loader: a duplicate key, deep nesting or an alias bomb is refused, as in `epd run`
+    data = load_yaml(text, str(path), field="base_scene")
     if not isinstance(data, dict):
         raise InputError("base_scene", str(path), "a scene mapping")
     return data
@@ -355,6 +367,15 @@ def load_campaign(name: str, spec: dict, workdir: str | Path = ".", validate_sce
 def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tuple[Path, ...]) -> Campaign:
     if not NAME_RE.match(name) or len(name) > 40:
         raise InputError("name", name, "1-40 characters from [A-Za-z0-9_-]")
+    if not isinstance(spec, dict):
+        raise InputError("campaign", spec, "a mapping (base_scene, axes or points, seeds, ...)")
+    check_campaign_size(name, spec)  # before anything is expanded: 10^6 points are refused, not built
+    for key in ("base_scene", "seeds"):
+        if key not in spec:
+            raise InputError(key, None, f"a {key} key in the campaign")
+    if not isinstance(spec["seeds"], list) or not spec["seeds"] or any(
+            isinstance(s, bool) or not isinstance(s, int) or not 1 <= s <= 2**31 - 1 for s in spec["seeds"]):
+        raise InputError("seeds", spec["seeds"], "a non-empty list of integers from 1 to 2147483647")
     base_path = resolve_base_scene(spec["base_scene"], workdir, also)
     base = _read_yaml(base_path)
     _absolute_zeta(base, base_path.parent)
@@ -362,6 +383,7 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     for key in list(spec.get("set", {})) + [k for c in combos for k in c]:
         if key in RESERVED_KEYS:
             raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys)")
+    _check_set_once(spec, combos)
     if spec.get("preset") is not None:
         _drop_preset_keys(base, spec["preset"])
     for key, value in spec.get("set", {}).items():
@@ -409,6 +431,30 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     if len(set(seeds)) != len(seeds):
         raise InputError("seeds", list(seeds), "distinct seeds")
     return Campaign(name, spec, base_path, tuple(points), seeds)
+
+
+def _overlaps(a: str, b: str) -> bool:
+    """True when scene keys ``a`` and ``b`` set the same value (equal, or one a mapping holding the other)."""
+    return a == b or a.startswith(b + ".") or b.startswith(a + ".")
+
+
+def _check_set_once(spec: dict, combos: list[dict]) -> None:
+    """Refuse a ``set:`` value that no point runs with: a key an axis also gives (the axis wins silently at
+    every point), or one that every explicit point overrides (a point's own value is how ``points:`` campaigns
+    vary a key from a common default, which the points that do not name it keep). Refuse also a point or grid
+    giving one key twice (a key and a mapping holding it)."""
+    where = "axes" if "axes" in spec else "points"
+    for f in spec.get("set") or {}:
+        over = [next((k for k in c if _overlaps(k, f)), None) for c in combos]
+        if combos and all(over):
+            raise InputError(f"set.{f}", spec["set"][f], f"a key not also given by {where} ({where} set {over[0]}"
+                             + (" at every point" if where == "points" else "") + ")")
+    for c in combos[:1] if where == "axes" else combos:
+        keys = list(c)
+        for i, k in enumerate(keys):
+            for other in keys[i + 1:]:
+                if _overlaps(k, other):
+                    raise InputError(f"{where}.{other}", c[other], f"a key not inside another key of {where} ({k})")
 
 
 def _drop_preset_keys(base: dict, preset: str) -> None:

@@ -28,15 +28,14 @@ def register(subparsers) -> None:
 def main(args) -> int:
     from pathlib import Path
 
-    import yaml
-
     from ..campaign import load_campaign
+    from ..campaign.config import check_config, read_config
     from ..campaign.plan import format_plan, orphan_folders, plan_campaign
     from ..campaign.refine import format_refinement, refine_campaign, refinement_cpu_per_point_s
     from ..errors import InputError, UserError
 
-    if args.ns_per_atom_step is not None and not args.ns_per_atom_step > 0:
-        raise InputError("--ns-per-atom-step", args.ns_per_atom_step, "a number > 0 (ns of CPU per atom-step)")
+    if args.ns_per_atom_step is not None and not 0 < args.ns_per_atom_step < 1e12:
+        raise InputError("--ns-per-atom-step", args.ns_per_atom_step, "a finite number > 0 (ns of CPU per atom-step)")
     if args.cores < 1:
         raise InputError("--cores", args.cores, "an integer >= 1")
     root = Path(args.root)
@@ -44,9 +43,13 @@ def main(args) -> int:
         raise InputError("--root", args.root, "an existing folder (the workflow's working directory)")
     specs: dict = {}
     for path in args.config:
-        doc = yaml.safe_load(Path(path).read_text()) or {}
-        if not isinstance(doc, dict) or not isinstance(doc.get("campaigns", {}), dict):
+        doc = read_config(path)  # strict: a duplicate key is refused, as in a scene
+        if not isinstance(doc.get("campaigns", {}), dict):
             raise UserError(f"{path}: not a workflow config (a mapping with `campaigns: {{name: ...}}`)")
+        try:  # the schema Snakemake applies (campaigns only: a campaign file need not hold the rest)
+            check_config(doc, part="campaigns")
+        except InputError as exc:
+            raise InputError(f"{path}: {exc.field}", exc.value, exc.allowed) from None
         specs.update(doc.get("campaigns") or {})
     names = args.campaign or list(specs)
     if not names:
