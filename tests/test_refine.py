@@ -207,7 +207,8 @@ def test_epd_plan_refuses_a_bad_refine_block_in_one_line(tmp_path):
     res = subprocess.run([str(Path(sys.executable).parent / "epd"), "plan", str(tmp_path / "c.yaml"), "--root",
                           str(tmp_path)], capture_output=True, text=True)
     assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
-    assert "campaign t: refine.levels" in res.stderr and "1..8" in res.stderr
+    # the config schema (shared by epd plan and Snakemake) refuses it first, naming the key path and the bound
+    assert "campaigns.t.refine.levels: 9" in res.stderr and "<= 8" in res.stderr
 
 
 def test_config_schema_takes_the_refine_block():
