@@ -88,6 +88,9 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "current_density_mA_cm2": F("float", 0.2, "galvanostatic current density at the cathode", "mA/cm^2",
                                     0, 20),
         "duration_s": F("float", 2.0, "simulated time (the time of current)", "s", 0, 1e4, lo_open=True),
+        "stop": F("choice", "duration", "when the run ends: 'duration' runs duration_s; 'decided' may end it earlier, "
+                  "once the state can no longer change (the decided-stop rule, docs/analysis.md; run.json `stopped`)",
+                  choices=("duration", "decided")),
     },
     "domain": {
         "dimension": F("int", 2, "2 (particles in the plane z = 0) or 3", "", 2, 3),

@@ -100,4 +100,6 @@ def main(args) -> int:
             f"t = {result.simulated_time_s:.6g} s, {result.atom_steps_per_s:.3g} atom-steps/s, "
             f"wall {result.wall_time_s:.1f} s, {comm.Get_size() if comm is not None else 1} MPI rank(s)"
         )
+        if result.stopped:
+            print(f"epd run: stopped before the duration (process.stop: decided): {result.stopped}")
     return 0

@@ -65,6 +65,7 @@ class RunResult:
     callback: dict | None = None
     final: dict = field(default_factory=dict)
     run_id: str = ""
+    stopped: str | None = None  # why the decided-stop rule ended the run before its duration
 
     @property
     def steps_run(self) -> int:
@@ -144,6 +145,8 @@ class Driver:
         self._restart_bytes = 0
         self._dump_bytes_per_chunk = 0
         self.fail_step: int | None = None
+        self.stop_rule: Any = None  # epd.analysis.decided.DecidedStop when the scene asks for process.stop: decided
+        self._stopped_reason: str | None = None
 
     # collectives that degrade to no-ops in serial
     def barrier(self):
@@ -356,6 +359,29 @@ class Driver:
         self.lmp.command(f"dump_modify {DUMP_ID} every {every}")
         return True
 
+    def record_stop(self, step: int, verdict) -> None:
+        """run.json ``stopped``: the rule, when it fired and why (rank 0)."""
+        self._stopped_reason = verdict.reason
+        if self.rank == 0:
+            ev = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in verdict.evidence.items()}
+            self.data["stopped"] = {"rule": "decided", "at_step": int(step), "at_time_s": step * self.dt_s,
+                                    "duration_s": int(self.deck.n_steps) * self.dt_s, "reason": verdict.reason,
+                                    "evidence": ev}
+
+    def decided(self, step: int):
+        """The decided-stop rule at ``step`` (the same verdict on every rank), or None without the rule."""
+        if self.stop_rule is None:
+            return None
+        state, box = self.gathered_state(extra=("type",)), self.box()
+        verdict = None
+        if self.rank == 0:
+            try:
+                verdict = self.stop_rule.check(state, box, step)
+            except Exception as exc:
+                raise self.error(step, f"the decided-stop rule failed: {one_line(str(exc))}",
+                                 "a bug in epd.analysis.decided (set process.stop: duration to run on)") from None
+        return self.bcast(verdict)
+
     def save_json(self, **kw) -> None:
         if self.rank == 0:
             self.data.update(kw)
@@ -371,6 +397,12 @@ class Driver:
         dump = self.folder / DUMP_FILE
         t0 = time.perf_counter()
         self.stop.install()
+        if (self.deck.scene.to_dict().get("process") or {}).get("stop", "duration") != "duration":
+            from ..analysis.decided import DecidedStop  # the analysis (MDAnalysis) only for runs that ask
+
+            self.stop_rule = DecidedStop.from_deck(self.deck)
+        if self.rank == 0 and self.stop_rule is not None:
+            self.data.setdefault("stopped", None)
         try:
             # a zero-length first chunk computes the initial forces (checked, and kept for diagnosis)
             self.lammps_run(0, "no")
@@ -387,6 +419,10 @@ class Driver:
                     self._dump_bytes_per_chunk = max(self._dump_bytes_per_chunk, dump.stat().st_size - size0)
                 self.step = end
                 self.check(end)
+                verdict = self.decided(end) if end < stop else None
+                if verdict is not None and verdict.decided:
+                    self.record_stop(end, verdict)
+                    stop = end  # the state is final: this chunk end is the run's last step
                 signum = self.allmax(self.stop.signum) if end < stop else 0  # at the last step: completed
                 restart_due = end == stop or bool(restart_every and end % restart_every == 0) or bool(signum)
                 rewound = self.dispatcher.rewind(end) if self.dispatcher is not None else False
@@ -406,6 +442,8 @@ class Driver:
                 if restart_due and self.last_restart is not None:
                     self.save_json(steps=end, simulated_time_s=end * self.dt_s,
                                    last_restart=f"{RESTART_DIR}/{self.last_restart[1].name}")
+                if end == stop:
+                    break
                 if signum:
                     name = signal.Signals(signum).name
                     raise RunInterrupted(
@@ -424,7 +462,7 @@ class Driver:
             simulated_time_s=stop * self.dt_s,
             restart=self.last_restart[1] if self.last_restart else None,
             callback=self.dispatcher.stats.as_dict() if self.dispatcher is not None else None,
-            final=self.gathered_state(), run_id=self.run_id)
+            final=self.gathered_state(), run_id=self.run_id, stopped=self._stopped_reason)
 
     def close(self):
         if self.lmp is not None:
