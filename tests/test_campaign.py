@@ -1,6 +1,7 @@
 """Campaign specs: axes into points with content-hashed ids, validation, the table and its summary, schemas."""
 
 import json
+import math
 from pathlib import Path
 
 import jsonschema
@@ -86,6 +87,35 @@ def test_preset_is_written_only_when_given(tmp_path):
     assert not ({p.id for p in c.points} & {p.id for p in load_campaign("tiny", tiny_spec()).points})
 
 
+def test_stop_decided_enters_every_point_scene_and_its_id(tmp_path):
+    c = load_campaign("tiny", tiny_spec(stop="decided"))
+    assert all(p.scene["process"]["stop"] == "decided" for p in c.points)
+    assert not ({p.id for p in c.points} & {p.id for p in load_campaign("tiny", tiny_spec()).points})
+    # the default writes nothing: the points of campaigns without the key keep their ids
+    assert [p.id for p in load_campaign("tiny", tiny_spec(stop="duration")).points] == \
+        [p.id for p in load_campaign("tiny", tiny_spec()).points]
+    path = write_point_scene(c.points[0].run_scene(1), tmp_path / "s.yaml", c.base_path.parent)
+    assert scene_mod.load_scene(path).data["process"]["stop"] == "decided"
+    with pytest.raises(InputError, match="stop"):
+        load_campaign("tiny", tiny_spec(stop="early"))
+    with pytest.raises(InputError, match="process.stop"):
+        load_campaign("tiny", tiny_spec(set={"process.stop": "decided"}))
+
+
+def test_plan_expects_stop_decided_points_without_a_bulk_barrier_to_stop():
+    from epd.campaign.spec import PLANNED_STOP_S
+
+    axes = {"suspension.mg_mM": [0.02, 8.0], "domain.suspension.fraction": [0.3]}
+    kw = dict(axes=axes, set={"process.duration_s": 0.1}, seeds=[1])
+    c, plain = load_campaign("tiny", tiny_spec(stop="decided", **kw)), load_campaign("tiny", tiny_spec(**kw))
+    plans = {p.axes["suspension.mg_mM"]: c.run_plan(p.id) for p in c.points}
+    full = {p.axes["suspension.mg_mM"]: plain.run_plan(p.id) for p in plain.points}
+    # 8 mM: no barrier in the bulk landscape, expected to stop at PLANNED_STOP_S; 0.02 mM keeps its duration
+    assert plans[8.0].full_steps == full[8.0].steps and plans[8.0].steps == math.ceil(PLANNED_STOP_S / plans[8.0].dt_s)
+    assert plans[8.0].stop_s == pytest.approx(PLANNED_STOP_S, rel=1e-3) and plans[8.0].atom_steps < full[8.0].atom_steps
+    assert plans[0.02].stop_s is None and plans[0.02].steps == full[0.02].steps
+
+
 def test_campaign_preset_replaces_the_base_scenes_resolution_keys(tmp_path):
     """The base scene states dt_safety 1, state_bins 2 and callback_interval 200; a campaign that names a
     preset runs at the preset's values of these, except where its own set/axes say otherwise."""
@@ -162,11 +192,12 @@ def test_tc_classes_and_replica_summary(tmp_path):
     def row(pid, x, seed, state, tc):
         return {"point": pid, "suspension.mg_mM": x, "seed": seed, "mpi_ranks": 1, "state": state, "t_c_s": tc,
                 "packing_density": None, "psi6": None, "deposit_count": 0, "simulated_time_s": 2.0,
-                "wall_time_s": 1.0, "run": "r"}
+                "stopped_at_s": None, "wall_time_s": 1.0, "run": "r"}
 
     rows = [row("pa", 0.1, 1, "stable", None), row("pa", 0.1, 2, "stable", None), row("pa", 0.1, 3, "flocculated", 40.0),
             row("pb", 3.0, 1, "coagulated", 0.02), row("pb", 3.0, 2, "coagulated", 0.04),
             row("pc", 1.0, 1, "stable", None), row("pc", 1.0, 2, "coagulated", 12.0)]
+    rows[3].update(simulated_time_s=0.05, stopped_at_s=0.05)  # a run the decided-stop rule ended
     path = write_table(rows, axes, tmp_path / "t.csv")
     back = read_table(path)
     assert back == rows

@@ -72,6 +72,9 @@ def test_the_rule_stops_a_coagulating_run_and_run_json_says_why(stopped):
     assert ev["shallowest_locked_depth_kT"] > 100
     assert ev["remaining_s"] == pytest.approx(s["duration_s"] - s["at_time_s"], rel=1e-9)
     assert res.stopped == s["reason"]
+    # the contact softening the run used and its Hertz overlap under the largest load (the contact limit's)
+    ch = run["model_choices"]["contact"]
+    assert ch["softening"] == 1e-5 and ch["softening_rule"] == "explicit" and 0 < ch["overlap_m"] < 1e-8
 
 
 def test_a_stopped_run_keeps_its_state_and_t_c_when_continued(stopped, tmp_path):

@@ -10,6 +10,7 @@ from epd.physics.contact import (
     inertial_dt_limit,
     inertial_stability_edge,
     overdamped_dt_limit,
+    softening_for_overlap,
 )
 from epd.physics.mobility import stokes_drag
 
@@ -30,6 +31,22 @@ def test_hertz_force_stiffness_inverse():
     num = (hertz_force(d * (1 + 1e-6), e, r) - hertz_force(d * (1 - 1e-6), e, r)) / (2e-6 * d)
     np.testing.assert_allclose(hertz_stiffness(d, e, r), num, rtol=1e-8)
     assert hertz_force(-1e-9, e, r) == 0.0
+
+
+def test_softening_for_overlap_is_where_the_hertz_overlap_meets_the_bound():
+    E, nu, r = 205e9, 0.23, 210e-9
+    # the coagulated paper scene's load: the DLVO attraction held at h_min = 2 nm, 2.17e-10 N
+    f = 2.172e-10
+    s = softening_for_overlap(f, r, 4.2e-9, E, nu)
+    # Hertz: F = (4/3) E* sqrt(R*) delta^1.5 with E* = s E / (2 (1 - nu^2)); at that s the overlap is 4.2 nm
+    e_star = s * E / (2 * (1 - nu**2))
+    assert (4.0 / 3.0) * e_star * np.sqrt(r) * 4.2e-9**1.5 == pytest.approx(f, rel=1e-12)
+    assert hertz_overlap_for_force(f, effective_modulus(s * E, nu), r) == pytest.approx(4.2e-9, rel=1e-12)
+    # delta ~ E^(-2/3): half the overlap needs 2^1.5 the modulus; 8x the load needs 8x the modulus
+    assert softening_for_overlap(f, r, 2.1e-9, E, nu) == pytest.approx(2**1.5 * s, rel=1e-12)
+    assert softening_for_overlap(8 * f, r, 4.2e-9, E, nu) == pytest.approx(8 * s, rel=1e-12)
+    # the shipped coagulated scenes' 1e-5 overlaps 4.76 nm under that load (deck header: 0.567 % of 840 nm)
+    assert hertz_overlap_for_force(f, effective_modulus(1e-5 * E, nu), r) == pytest.approx(4.76e-9, rel=0.01)
 
 
 def test_true_zro2_stiffness_needs_picosecond_steps():

@@ -121,8 +121,12 @@ SCHEMA: dict[str, dict[str, Field]] = {
                                  "of the omitted forces (and so |V|) stays below this", "kT", 1e-6, 10.0),
         "max_cutoff_nm": F("float", 1000.0, "cap on the table range beyond contact (the deck warns with the energy "
                            "lost when it prevents the cutoff rule)", "nm", 1, 1e5),
-        "contact_softening": F("float", 1.0, "Young's modulus used = young_GPa x this (explicit, reported in the "
-                               "deck header)", "", 1e-12, 1.0),
+        "contact_softening": F("float_or_auto", 1.0, "Young's modulus used = young_GPa x this (explicit, reported in "
+                               "the deck header); 'auto': the softest whose Hertz overlap under the scene's largest "
+                               "load stays within numerics.contact_overlap_max", "", 1e-12, 1.0),
+        "contact_overlap_max": F("float", 0.01, "the bound of contact_softening 'auto': the largest Hertz overlap "
+                                 "under the largest load (the DLVO attraction held at h_min, the drift, the "
+                                 "electrode), as a fraction of the smallest radius", "", 1e-4, 0.05),
         "state_bins": F("int", 8, "K: pH bins of the per-particle state (electrolysis); atom types = K x size "
                         "classes", "", 1, 64),
         "state_merge_tolerance_kT": F("float", 1.0, "neighbouring state bins merge into one while, for every pair of "

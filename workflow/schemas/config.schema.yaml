@@ -154,6 +154,12 @@ $defs:
         oneOf: [{type: "null"}, {enum: [fast, balanced, accurate]}]
         default: null
         description: numerics preset written into every point scene as numerics.preset (null = none)
+      stop:
+        enum: [duration, decided]
+        default: duration
+        description: >-
+          decided writes process.stop decided into every point scene (a run may end once its state can no
+          longer change, docs/analysis.md); duration runs every point for its scene's duration
       steps:
         oneOf: [{type: "null"}, {type: integer, minimum: 1}]
         default: null

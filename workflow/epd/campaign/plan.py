@@ -121,6 +121,12 @@ def format_plan(campaign: Campaign, points: list[PointPlan], orphans: list[tuple
         rate = "-" if p.ns_per_atom_step is None else f"{p.ns_per_atom_step:.0f} ({p.rate_from})"
         lines.append(f"  {p.id:14s} {p.label:{w}s} {p.runs:4d} {p.done:4d} {size} {rate:>20s} "
                      f"{_duration(p.cpu_left_s):>9s}")
+    stopping = [p for p in points if p.plan is not None and p.plan.stop_s is not None]
+    if stopping:
+        full = sum(p.runs * p.plan.particles * (p.plan.full_steps or 0) for p in stopping if p.plan is not None)
+        lines.append(f"  {len(stopping)} points (stop: decided, bulk landscape without barrier) planned to stop at "
+                     f"{stopping[0].plan.stop_s:.3g} s, the decided-stop rule's expected time (docs/analysis.md); "
+                     f"their full durations would be {full:.3g} atom-steps")
     for p in points:
         if p.plan is None:
             lines.append(f"  point {p.label} is refused at build: {p.refusal}")

@@ -12,6 +12,8 @@ A campaign is one mapping in the workflow config (``config["campaigns"][name]``;
       seeds: [1, 2]                       # replicas: numerics.seed of each run
       preset: fast                        # optional: written as numerics.preset; it replaces the base
                                           # scene's values of the preset's keys (set/axes/points still win)
+      stop: decided                       # optional: written as process.stop (runs may end once their
+                                          # state is decided, docs/analysis.md); default duration
       tasks: 1                            # MPI tasks per run (optional; default 1)
       mpi_points: [{suspension.mg_mM: 0.5}]   # points run on mpi_tasks tasks (optional)
 
@@ -59,7 +61,9 @@ from ..errors import InputError
 from ..scene import NAME_RE, SCENES_DIR, canonical_json, scene_from_dict
 
 #: keys a campaign never sets through axes/set: they are the campaign's own
-RESERVED_KEYS = ("name", "description", "numerics.seed", "numerics.preset")
+RESERVED_KEYS = ("name", "description", "numerics.seed", "numerics.preset", "process.stop")
+#: the campaign's ``stop`` values (epd.analysis.decided.STOP_RULES); ``decided`` enters every point scene
+STOP_RULES = ("duration", "decided")
 
 
 @dataclass(frozen=True)
@@ -169,13 +173,21 @@ class Campaign:
                            for p in self.points]}
 
 
+#: the simulated time (s) at which ``epd plan`` expects a run whose scene asks for ``process.stop: decided`` and
+#: whose bulk felt landscape has no barrier to stop (docs/analysis.md: twice the latest stop of the validation runs)
+PLANNED_STOP_S = 0.02
+
+
 @dataclass(frozen=True)
 class RunPlan:
-    """One run's size before it runs: time step (s), steps and particles."""
+    """One run's size before it runs: time step (s), steps and particles; ``full_steps`` of its whole duration
+    when the decided-stop rule is expected to end it at ``stop_s`` (``steps`` then counts up to there)."""
 
     dt_s: float
     steps: int
     particles: int
+    full_steps: int | None = None
+    stop_s: float | None = None
 
     @property
     def atom_steps(self) -> int:
@@ -188,16 +200,23 @@ _PLANS: dict[tuple[str, int | None], RunPlan | str] = {}
 
 
 def _run_plan(point: Point, steps: int | None, base_dir: Path) -> RunPlan | str:
-    from ..deck import time_step_plan
+    from ..deck import time_step_and_regime
     from ..errors import UserError
     from ..scene import scene_from_dict
 
     try:
         scene = scene_from_dict(point.run_scene(1), base_dir=base_dir)  # dt does not depend on the seed
-        dt_s, n_steps = time_step_plan(scene)
+        dt_s, n_steps, regime = time_step_and_regime(scene)
     except (UserError, ValueError, OSError) as exc:  # InputError is a ValueError
         return " ".join(str(exc).split()) or type(exc).__name__
-    return RunPlan(dt_s, min(n_steps, int(steps)) if steps else n_steps, int(scene.to_dict()["particles"]["count"]))
+    data = scene.to_dict()
+    n = min(n_steps, int(steps)) if steps else n_steps
+    particles = int(data["particles"]["count"])
+    if data["process"].get("stop") == "decided" and regime == "coagulated":
+        # the rule's third condition holds in the bulk: the run is expected to stop at PLANNED_STOP_S
+        stop = min(n, max(1, int(math.ceil(PLANNED_STOP_S / dt_s))))
+        return RunPlan(dt_s, stop, particles, full_steps=n, stop_s=stop * dt_s)
+    return RunPlan(dt_s, n, particles)
 
 
 def axis_values(key: str, spec) -> list:
@@ -350,7 +369,10 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     combos, labels, own_seeds = _combinations(spec)
     for key in list(spec.get("set", {})) + [k for c in combos for k in c]:
         if key in RESERVED_KEYS:
-            raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys)")
+            raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys, as has stop)")
+    stop = spec.get("stop", "duration")
+    if stop not in STOP_RULES:
+        raise InputError("stop", stop, f"one of {', '.join(STOP_RULES)}")
     if spec.get("preset") is not None:
         _drop_preset_keys(base, spec["preset"])
     for key, value in spec.get("set", {}).items():
@@ -370,6 +392,8 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
             set_key(scene, k, v)
         if spec.get("preset") is not None:
             set_key(scene, "numerics.preset", spec["preset"])
+        if stop != "duration":  # written only when asked: the points of campaigns without it keep their ids
+            set_key(scene, "process.stop", stop)
         pid = point_id(scene)
         scene["name"] = f"{name}_{pid}"
         # sorted keys: the order of the axes (which is x, which is y) reruns nothing

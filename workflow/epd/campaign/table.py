@@ -2,8 +2,10 @@
 
 Row columns: ``point``, ``label`` (campaigns of explicit ``points:`` only), the axis keys, ``seed``, ``mpi_ranks``, ``state`` (final frame, docs/analysis.md),
 ``t_c_s`` (empty when not reached), ``packing_density``, ``psi6`` and ``deposit_count`` (final
-frame; empty when there is no deposit band), ``simulated_time_s``, ``wall_time_s`` (run.json) and
-``run`` (the run folder).
+frame; empty when there is no deposit band), ``simulated_time_s``, ``stopped_at_s`` (run.json
+``stopped.at_time_s``: the run ended there by the decided-stop rule, docs/analysis.md -- its state is
+final and t_c was measured within it, but its packing and deposit are those of a deposit stopped early;
+empty for a run of its whole duration), ``wall_time_s`` (run.json) and ``run`` (the run folder).
 
 A finished run folder also gets ``provenance.json``: the git commit (and dirty flag) of the epd
 source that ran it, read when the run completed (the report's per-run summaries quote it).
@@ -28,7 +30,7 @@ STATES = ("stable", "flocculated", "coagulated")
 TC_CLASSES = ((10.0, "t_c < 10 s"), (30.0, "t_c < 30 s"), (math.inf, "t_c > 30 s"))
 TC_NOT_REACHED = "t_c not reached"
 FIXED = ["seed", "mpi_ranks", "state", "t_c_s", "packing_density", "psi6", "deposit_count",
-         "simulated_time_s", "wall_time_s", "run"]
+         "simulated_time_s", "stopped_at_s", "wall_time_s", "run"]
 
 
 def run_folder(root: Path, campaign: str, pid: str, key: str) -> Path:
@@ -171,7 +173,8 @@ def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
                    "mpi_ranks": run.get("mpi_ranks"), "state": final.get("state_resolved", final.get("state")),
                    "t_c_s": _num(ana.get("t_c_s")), "packing_density": _num(final.get("packing_density")),
                    "psi6": _num(final.get("psi6")), "deposit_count": final.get("deposit_count"),
-                   "simulated_time_s": run.get("simulated_time_s"), "wall_time_s": run.get("wall_time_s"),
+                   "simulated_time_s": run.get("simulated_time_s"),
+                   "stopped_at_s": (run.get("stopped") or {}).get("at_time_s"), "wall_time_s": run.get("wall_time_s"),
                    "run": str(folder.relative_to(root))}
             out.append(row)
     return out

@@ -60,11 +60,11 @@ and ``wall_tables`` (cutoffs, tables, the felt report), ``limits`` (time step), 
 from __future__ import annotations
 
 from .build import CallbackSpec, Deck, build_deck
-from .model import Model, SizeClass, StateBin, build_model, time_step_plan
+from .model import Model, SizeClass, StateBin, build_model, time_step_and_regime, time_step_plan
 from .pair_tables import felt_landscapes, table_range_um
 from .render import DeckContext
 from .shipped import shipped_files, write_shipped
 from .wall_tables import wall_range_um
 
 __all__ = ["CallbackSpec", "Deck", "DeckContext", "Model", "SizeClass", "StateBin", "build_deck", "build_model",
-           "felt_landscapes", "shipped_files", "table_range_um", "time_step_plan", "wall_range_um", "write_shipped"]
+           "felt_landscapes", "shipped_files", "table_range_um", "time_step_and_regime", "time_step_plan", "wall_range_um", "write_shipped"]

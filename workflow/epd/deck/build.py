@@ -46,6 +46,7 @@ class Deck:
     table_report: Mapping[str, object] = field(default_factory=dict)
     warnings: tuple = ()  # one-line warnings (also in the deck header and run.json)
     wall_report: Mapping[str, object] = field(default_factory=dict)  # electrode sphere-plate tables
+    model_choices: Mapping[str, object] = field(default_factory=dict)  # what the effects resolved (run.json)
     _model: Model | None = field(default=None, repr=False, compare=False)
 
     def text(self) -> str:
@@ -92,4 +93,5 @@ def build_deck(scene: Scene) -> Deck:
                 thermo_every=model.every["thermo"], callback=cb, seed=d["numerics"]["seed"],
                 dt_limit_s=min(model.dt_limits.values()) if model.dt_limits else math.inf,
                 dt_limits=dict(model.dt_limits), interaction=inter, table_report=dict(model.table_report),
-                warnings=tuple(model.warnings), wall_report=dict(model.wall_report), _model=model)
+                warnings=tuple(model.warnings), wall_report=dict(model.wall_report),
+                model_choices=dict(model.model_choices), _model=model)

@@ -82,6 +82,8 @@ class Model:
     dt_limit_caps: dict = field(default_factory=dict)
     contact_overlap_frac: float = 0.0  # Hertz overlap under the largest load / contact distance (pairs)
     wall_overlap_frac: float = 0.0  # Hertz overlap under the largest wall load / radius
+    # model choices the effects resolved at build (e.g. an 'auto' setting): recorded in run.json model_choices
+    model_choices: dict = field(default_factory=dict)
     wall_tables: list = field(default_factory=list)  # per type: {"type", "class", "table": PairTable, "y_cut"}
     wall_n: list = field(default_factory=list)
     wall_report: dict = field(default_factory=dict)
@@ -195,8 +197,22 @@ def time_step_plan(scene: Scene) -> tuple[float, int]:
     """``(dt_s, n_steps)`` of the deck ``scene`` builds, without building its tables or placing particles
     (about 0.1 s for a paper scene, against 0.4-0.7 s for the whole model here): what a scheduler needs to
     start the longest runs first, and ``epd plan`` to say what a campaign costs."""
+    dt_s, n_steps, _ = time_step_and_regime(scene)
+    return dt_s, n_steps
+
+
+def time_step_and_regime(scene: Scene) -> tuple[float, int, str | None]:
+    """:func:`time_step_plan` and the ``regime`` of the felt pair landscape of the bulk state (the smallest size
+    class with itself; None without pair tables): whether the decided-stop rule can fire in the bulk."""
     model = _model_with_time_step(scene)
-    return model.dt_s, model.n_steps
+    regime = None
+    if model.has_tables:
+        from ..pair_potential import felt_landscape
+
+        c_min = min(model.classes, key=lambda c: c.radius_m).index
+        t = model.type_id(model.bulk_bin, c_min)
+        regime = felt_landscape(model.felt_pair(t, t), K_B * model.data["suspension"]["temperature_K"]).regime
+    return model.dt_s, model.n_steps, regime
 
 
 def _model_with_time_step(scene: Scene) -> Model:
@@ -258,7 +274,9 @@ def _model_with_time_step(scene: Scene) -> Model:
         field_ref = f if f is not None else field_ref
     if not math.isfinite(field_ref):
         field_ref = 0.0
-    young = data["particles"]["young_GPa"] * 1e9 * num["contact_softening"]
+    # 'auto' starts from the true modulus: an effect resolves it with the loads (Model.young_used_Pa)
+    young = data["particles"]["young_GPa"] * 1e9 * (1.0 if num["contact_softening"] == "auto"
+                                                     else num["contact_softening"])
     model = Model(scene, data, names, data["integrator"], data["domain"]["dimension"], classes, bins, edges,
                   bulk_bin, bulk_kappa, cond, zeta_curve, field_ref, young,
                   Medium(data["particles"]["hamaker_J"], s["eps_r"], T, num["h_min_nm"] * 1e-9))

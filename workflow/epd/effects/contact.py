@@ -114,8 +114,32 @@ class Contact(Effect):
     def header_lines(self, model) -> list[str]:
         d = model.data
         sft = d["numerics"]["contact_softening"]
+        if sft == "auto":
+            ch = model.model_choices.get(self.name, {})
+            return [f"CONTACT SOFTENING: auto: Young's modulus {d['particles']['young_GPa']:g} GPa x "
+                    f"{ch.get('softening', float('nan')):.3g} = {model.young_used_Pa / 1e9:.4g} GPa, the softest whose "
+                    f"Hertz overlap under the largest load ({ch.get('load_N', float('nan')):.3g} N) stays within "
+                    f"numerics.contact_overlap_max {d['numerics']['contact_overlap_max']:g} x the smallest radius "
+                    f"= {ch.get('overlap_bound_m', float('nan')) * 1e9:.3g} nm (overlap "
+                    f"{ch.get('overlap_m', float('nan')) * 1e9:.3g} nm; bound by the {ch.get('bound_by', '?')})"]
         return [f"CONTACT SOFTENING: Young's modulus {d['particles']['young_GPa']:g} GPa x {sft:g} = "
                 f"{model.young_used_Pa / 1e9:.4g} GPa" + (" (true stiffness)" if sft == 1 else "")]
+
+    def _auto_softening(self, model, cases) -> None:
+        """Resolve ``contact_softening: auto``: the softest modulus whose Hertz overlap under each case's load
+        ((R*, load, what) of pair and wall) stays within contact_overlap_max x the smallest radius."""
+        d, num = model.data, model.data["numerics"]
+        young, nu = d["particles"]["young_GPa"] * 1e9, d["particles"]["poisson"]
+        amin = min(c.radius_m for c in model.classes)
+        bound = num["contact_overlap_max"] * amin
+        need = {what: float(contact.softening_for_overlap(ld, R, bound, young, nu)) for R, ld, what in cases}
+        by = max(need, key=lambda k: need[k])
+        # within the scene key's range: at most the true stiffness, at least its smallest allowed softening
+        s = min(1.0, max(need[by], 1e-12))
+        model.young_used_Pa = young * s
+        model.model_choices[self.name] = {"softening": s, "softening_rule": "auto", "overlap_bound_m": bound,
+                                          "overlap_bound_of_radius": num["contact_overlap_max"], "bound_by": by,
+                                          "load_N": dict((w, ld) for _, ld, w in cases)[by]}
 
     def dt_limits(self, model, loads) -> dict[str, float]:
         """Hertz limits at the overlap where the contact balances the largest load; refuses contacts softer than
@@ -127,15 +151,25 @@ class Contact(Effect):
         thermal = K_B * T / (amin * 1e-2)
         load = loads.push_N + (loads.pair_attraction_N if loads.pair_reachable else 0.0) + thermal
         load_w = loads.push_N + (loads.wall_attraction_N if loads.wall_reachable else 0.0) + thermal
+        cases = [(amin / 2.0, load, "pair contact")] + ([(amin, load_w, "electrode contact")] if _has_cathode(model)
+                                                        else [])
+        if num["contact_softening"] == "auto":
+            self._auto_softening(model, cases)
         e_star = float(contact.effective_modulus(model.young_used_Pa, d["particles"]["poisson"]))
         k_c = 0.0
-        for R, ld in ([(amin / 2.0, load)] + ([(amin, load_w)] if _has_cathode(model) else [])):
+        overlap = 0.0
+        for R, ld, _ in cases:
             delta = float(contact.hertz_overlap_for_force(ld, e_star, R))
+            overlap = max(overlap, delta)
             k_c = max(k_c, float(contact.hertz_stiffness(delta, e_star, R)))
             if R == amin / 2.0:
                 model.contact_overlap_frac = delta / (2.0 * amin)
             else:
                 model.wall_overlap_frac = delta / amin
+        sft_used = model.young_used_Pa / (d["particles"]["young_GPa"] * 1e9)
+        ch = model.model_choices.setdefault(self.name, {"softening": sft_used, "softening_rule": "explicit"})
+        ch.update(overlap_m=overlap, overlap_of_radius=overlap / amin, largest_pair_load_N=load,
+                  largest_wall_load_N=load_w if _has_cathode(model) else None)
         if model.wall_dlvo:
             model.dt_notes.append(f"electrode: load {load_w:.3e} N"
                                   f"{' (+ sphere-plate attraction)' if loads.wall_reachable else ''}, Hertz overlap "
@@ -146,7 +180,7 @@ class Contact(Effect):
             f"{100 * model.contact_overlap_frac:.3g} % of the contact distance")
         inner = num["table_inner_overlap"]
         if model.has_tables and OVERLAP_MARGIN * model.contact_overlap_frac > inner:
-            need = num["contact_softening"] * (OVERLAP_MARGIN * model.contact_overlap_frac / inner) ** 1.5
+            need = sft_used * (OVERLAP_MARGIN * model.contact_overlap_frac / inner) ** 1.5
             raise InputError("numerics.contact_softening", num["contact_softening"],
                              f">= {_up(need):.2g}: the Hertz overlap under the largest load ({load:.3g} N"
                              f"{', DLVO attraction in the primary minimum' if loads.pair_reachable else ''}) is "
@@ -154,7 +188,7 @@ class Contact(Effect):
                              f"numerics.table_inner_overlap/{OVERLAP_MARGIN:g} = {100 * inner / OVERLAP_MARGIN:.3g} %"
                              f"; {_deeper_tables_or_stiffer(OVERLAP_MARGIN * model.contact_overlap_frac)}")
         if model.wall_dlvo and OVERLAP_MARGIN * model.wall_overlap_frac > 2.0 * inner:
-            need = num["contact_softening"] * (OVERLAP_MARGIN * model.wall_overlap_frac / (2.0 * inner)) ** 1.5
+            need = sft_used * (OVERLAP_MARGIN * model.wall_overlap_frac / (2.0 * inner)) ** 1.5
             raise InputError("numerics.contact_softening", num["contact_softening"],
                              f">= {_up(need):.2g}: the Hertz overlap with the cathode under the largest load ({load_w:.3g} N"
                              f"{', sphere-plate DLVO attraction' if loads.wall_reachable else ''}) is "

@@ -61,6 +61,19 @@ def hertz_overlap_for_force(force, E_star, R_star):
     return (3.0 * f / (4.0 * E_star * np.sqrt(R_star))) ** (2.0 / 3.0)
 
 
+def softening_for_overlap(force_N, R_star_m, overlap_m, young_Pa, poisson):
+    """The contact softening s (Young's modulus used = s x young_Pa, both bodies of one material) at which the
+    Hertz overlap under ``force_N`` equals ``overlap_m``: E* = 3 F / (4 sqrt(R*) delta^{3/2}) over the true E*.
+
+    A larger s (stiffer) overlaps less: the softest modulus whose overlap stays within ``overlap_m``.
+    """
+    f, r, d = (np.asarray(x, dtype=float) for x in (force_N, R_star_m, overlap_m))
+    if np.any(f < 0) or np.any(~(r > 0)) or np.any(~(d > 0)):
+        raise InputError("softening_for_overlap", (force_N, R_star_m, overlap_m), "F >= 0 N, R* > 0 m, overlap > 0 m")
+    e_star = 3.0 * f / (4.0 * np.sqrt(r) * d**1.5)
+    return e_star / effective_modulus(young_Pa, poisson)
+
+
 def overdamped_dt_limit(gamma, stiffness):
     """Stability limit of the overdamped (Brownian) Euler step for a spring: dt < gamma/k (s)."""
     return np.asarray(gamma, dtype=float) / np.asarray(stiffness, dtype=float)

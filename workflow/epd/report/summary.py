@@ -19,7 +19,7 @@ from ..contract import RUN_JSON
 
 RUN_KEYS = ("run_id", "status", "seed", "dimension", "natoms", "dt_s", "dt_limit_s", "n_steps", "steps",
             "simulated_time_s", "wall_time_s", "atom_steps_per_s", "mpi_ranks", "scene_name", "scene_sha256",
-            "epd_version", "lammps_version", "scene")
+            "epd_version", "lammps_version", "scene", "stopped")
 FINAL_KEYS = ("state", "state_resolved", "state_source", "deposit_state", "time_s", "n_particles", "deposit_count", "packing_density", "local_density_mean", "psi6",
               "q6", "order_local_mean", "coordination_mean", "f_primary", "f_secondary", "f_bound", "n_zone",
               "n_clusters", "largest_cluster", "front_mean_m", "front_roughness_m")

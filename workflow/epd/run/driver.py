@@ -395,14 +395,14 @@ class Driver:
         restart_every = int(self.deck.restart_every or 0)
         bar = _progress_bar(self.progress, stop - start, self.name)
         dump = self.folder / DUMP_FILE
-        t0 = time.perf_counter()
-        self.stop.install()
         if (self.deck.scene.to_dict().get("process") or {}).get("stop", "duration") != "duration":
             from ..analysis.decided import DecidedStop  # the analysis (MDAnalysis) only for runs that ask
 
             self.stop_rule = DecidedStop.from_deck(self.deck)
         if self.rank == 0 and self.stop_rule is not None:
             self.data.setdefault("stopped", None)
+        t0 = time.perf_counter()
+        self.stop.install()
         try:
             # a zero-length first chunk computes the initial forces (checked, and kept for diagnosis)
             self.lammps_run(0, "no")

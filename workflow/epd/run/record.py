@@ -3,7 +3,8 @@
 Keys: ``status`` (running, completed, failed, interrupted), ``run_id``, ``steps`` / ``n_steps``,
 ``simulated_time_s``, ``wall_time_s``, ``atom_steps_per_s``, ``mpi_ranks`` (ranks actually used),
 scene (name, sha256, content), versions, ``interaction``, output intervals, ``dt_limit_s``, deck
-``warnings``, ``table_report``, ``segments`` (one per ``epd run`` / ``--resume``), ``last_restart``,
+``warnings``, ``table_report``, ``model_choices`` (what the effects resolved at build, e.g. the contact
+softening and its Hertz overlap), ``stopped`` (the decided-stop rule's record, docs/analysis.md), ``segments`` (one per ``epd run`` / ``--resume``), ``last_restart``,
 ``restarts`` (name -> step, bytes, sha256, recorded when written), ``files`` (the deck's files),
 ``lammps_warnings`` (count and the distinct messages of log.lammps), ``error`` / ``failed_at_step``,
 ``interrupted_at_step`` / ``signal``.
@@ -142,6 +143,7 @@ def base_json(driver, old: dict) -> dict:
         "dt_limit_s": finite_or_none(deck.dt_limit_s),
         "warnings": list(deck.warnings),
         "table_report": dict(deck.table_report),
+        "model_choices": dict(getattr(deck, "model_choices", {}) or {}),
         "files": sorted(deck.files),
         "segments": list(old.get("segments", [])),
         "restarts": dict(old.get("restarts", {})),
