@@ -174,8 +174,8 @@ class Campaign:
 
 
 #: the simulated time (s) at which ``epd plan`` expects a run whose scene asks for ``process.stop: decided`` and
-#: whose bulk felt landscape has no barrier to stop (docs/analysis.md: twice the latest stop of the validation runs)
-PLANNED_STOP_S = 0.02
+#: whose bulk felt landscape has no barrier to stop (docs/analysis.md: twice the latest stop, 19 ms, of the validation runs)
+PLANNED_STOP_S = 0.04
 
 
 @dataclass(frozen=True)
