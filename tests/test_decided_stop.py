@@ -164,3 +164,29 @@ def test_shallow_primary_bonds_are_not_locked_and_the_rule_waits():
     d = decide(frame, 2.0, 1e-3, cl)
     assert not d.decided and "locked fraction 0" in d.reason
     assert decide(_contact_pairs_frame(1e-9)[0], 2.0, 1e-3, BondClassifier()).decided
+
+
+def test_the_campaign_table_flags_a_run_the_rule_stopped(tmp_path):
+    from pathlib import Path
+
+    from epd.campaign import load_campaign, read_table, rows, write_table
+
+    repo = Path(__file__).resolve().parents[1]
+    spec = {"base_scene": str(repo / "config" / "scenes" / "tiny.yaml"), "stop": "decided",
+            "axes": {"suspension.mg_mM": [0.02, 8.0]}, "seeds": [1]}
+    c = load_campaign("t", spec)
+    man = c.manifest()
+    for p, stopped in zip(c.points, (None, {"rule": "decided", "at_step": 100000, "at_time_s": 0.0038}), strict=True):
+        run = tmp_path / "results/campaigns/t/runs" / p.id / "seed1_np1"
+        ana = tmp_path / "results/campaigns/t/analysis" / p.id / "seed1_np1"
+        run.mkdir(parents=True)
+        ana.mkdir(parents=True)
+        t = 0.002 if stopped is None else stopped["at_time_s"]
+        (run / "run.json").write_text(json.dumps({"mpi_ranks": 1, "simulated_time_s": t, "wall_time_s": 1.0,
+                                                  "stopped": stopped}))
+        (ana / "analysis.json").write_text(json.dumps({"final": {"state_resolved": "stable" if stopped is None
+                                                                 else "coagulated"}, "t_c_s": None}))
+    write_table(rows(man, tmp_path), man["axes"], tmp_path / "t.csv")
+    back = {r["suspension.mg_mM"]: r for r in read_table(tmp_path / "t.csv")}
+    assert back[0.02]["stopped_at_s"] is None
+    assert back[8.0]["stopped_at_s"] == pytest.approx(0.0038) and back[8.0]["simulated_time_s"] == pytest.approx(0.0038)

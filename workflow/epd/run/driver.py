@@ -14,6 +14,10 @@ After every chunk the driver checks that no atom was lost and that positions and
 and that the disk has room for the next chunk; it writes ``restart/restart.<step>.<run id>.bin`` when
 due and at the end, and a last dump frame at the final step when the dump interval skips it.
 
+Decided stop: with ``process.stop: decided`` the driver evaluates :class:`epd.analysis.decided.DecidedStop` at
+every chunk end before the last (rank 0, on the gathered positions; the verdict is broadcast); when it fires,
+that chunk end becomes the run's last step (restart, dump frame, run.json ``stopped``, status completed).
+
 Signals: SIGINT and SIGTERM only set a flag (nothing is raised inside LAMMPS or the ctypes callback);
 at the next chunk end all ranks agree on it, the driver writes a restart and a dump frame of that
 step, run.json says ``interrupted`` with the step, and :class:`epd.errors.RunInterrupted` carries the
@@ -373,14 +377,17 @@ class Driver:
         if self.stop_rule is None:
             return None
         state, box = self.gathered_state(extra=("type",)), self.box()
-        verdict = None
+        verdict, failed = None, None
         if self.rank == 0:
             try:
                 verdict = self.stop_rule.check(state, box, step)
-            except Exception as exc:
-                raise self.error(step, f"the decided-stop rule failed: {one_line(str(exc))}",
-                                 "a bug in epd.analysis.decided (set process.stop: duration to run on)") from None
-        return self.bcast(verdict)
+            except Exception as exc:  # every rank leaves with the same error (no rank waits in a collective)
+                failed = one_line(f"{type(exc).__name__}: {exc}")
+        verdict, failed = self.bcast((verdict, failed))
+        if failed:
+            raise self.error(step, f"the decided-stop rule failed: {failed}",
+                             "a bug in epd.analysis.decided (set process.stop: duration to run on)")
+        return verdict
 
     def save_json(self, **kw) -> None:
         if self.rank == 0:
