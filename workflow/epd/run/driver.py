@@ -14,6 +14,10 @@ After every chunk the driver checks that no atom was lost and that positions and
 and that the disk has room for the next chunk; it writes ``restart/restart.<step>.<run id>.bin`` when
 due and at the end, and a last dump frame at the final step when the dump interval skips it.
 
+Decided stop: with ``process.stop: decided`` the driver evaluates :class:`epd.analysis.decided.DecidedStop` at
+every chunk end before the last (rank 0, on the gathered positions; the verdict is broadcast); when it fires,
+that chunk end becomes the run's last step (restart, dump frame, run.json ``stopped``, status completed).
+
 Signals: SIGINT and SIGTERM only set a flag (nothing is raised inside LAMMPS or the ctypes callback);
 at the next chunk end all ranks agree on it, the driver writes a restart and a dump frame of that
 step, run.json says ``interrupted`` with the step, and :class:`epd.errors.RunInterrupted` carries the
@@ -65,6 +69,7 @@ class RunResult:
     callback: dict | None = None
     final: dict = field(default_factory=dict)
     run_id: str = ""
+    stopped: str | None = None  # why the decided-stop rule ended the run before its duration
 
     @property
     def steps_run(self) -> int:
@@ -165,6 +170,8 @@ class Driver:
         self._dump_bytes_per_chunk = 0
         self.fail_step: int | None = None
         self.segment_t0: float | None = None  # perf_counter at the start of the running segment (rank 0)
+        self.stop_rule: Any = None  # epd.analysis.decided.DecidedStop when the scene asks for process.stop: decided
+        self._stopped_reason: str | None = None
 
     # collectives that degrade to no-ops in serial
     def barrier(self):
@@ -377,6 +384,32 @@ class Driver:
         self.lmp.command(f"dump_modify {DUMP_ID} every {every}")
         return True
 
+    def record_stop(self, step: int, verdict) -> None:
+        """run.json ``stopped``: the rule, when it fired and why (rank 0)."""
+        self._stopped_reason = verdict.reason
+        if self.rank == 0:
+            ev = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in verdict.evidence.items()}
+            self.data["stopped"] = {"rule": "decided", "at_step": int(step), "at_time_s": step * self.dt_s,
+                                    "duration_s": int(self.deck.n_steps) * self.dt_s, "reason": verdict.reason,
+                                    "evidence": ev}
+
+    def decided(self, step: int):
+        """The decided-stop rule at ``step`` (the same verdict on every rank), or None without the rule."""
+        if self.stop_rule is None:
+            return None
+        state, box = self.gathered_state(extra=("type",)), self.box()
+        verdict, failed = None, None
+        if self.rank == 0:
+            try:
+                verdict = self.stop_rule.check(state, box, step)
+            except Exception as exc:  # every rank leaves with the same error (no rank waits in a collective)
+                failed = one_line(f"{type(exc).__name__}: {exc}")
+        verdict, failed = self.bcast((verdict, failed))
+        if failed:
+            raise self.error(step, f"the decided-stop rule failed: {failed}",
+                             "a bug in epd.analysis.decided (set process.stop: duration to run on)")
+        return verdict
+
     def save_json(self, **kw) -> None:
         if self.rank == 0:
             self.data.update(kw)
@@ -393,6 +426,12 @@ class Driver:
         restart_every = int(self.deck.restart_every or 0)
         bar = _progress_bar(self.progress, stop - start, self.name)
         dump = self.folder / DUMP_FILE
+        if (self.deck.scene.to_dict().get("process") or {}).get("stop", "duration") != "duration":
+            from ..analysis.decided import DecidedStop  # the analysis (MDAnalysis) only for runs that ask
+
+            self.stop_rule = DecidedStop.from_deck(self.deck)
+        if self.rank == 0 and self.stop_rule is not None:
+            self.data.setdefault("stopped", None)
         t0 = time.perf_counter()
         self.stop.install()
         try:
@@ -411,6 +450,10 @@ class Driver:
                     self._dump_bytes_per_chunk = max(self._dump_bytes_per_chunk, dump.stat().st_size - size0)
                 self.step = end
                 self.check(end)
+                verdict = self.decided(end) if end < stop else None
+                if verdict is not None and verdict.decided:
+                    self.record_stop(end, verdict)
+                    stop = end  # the state is final: this chunk end is the run's last step
                 signum = self.allmax(self.stop.signum) if end < stop else 0  # at the last step: completed
                 restart_due = end == stop or bool(restart_every and end % restart_every == 0) or bool(signum)
                 rewound = self.dispatcher.rewind(end) if self.dispatcher is not None else False
@@ -430,6 +473,8 @@ class Driver:
                 if restart_due and self.last_restart is not None:
                     self.save_json(steps=end, simulated_time_s=end * self.dt_s,
                                    last_restart=f"{RESTART_DIR}/{self.last_restart[1].name}")
+                if end == stop:
+                    break
                 if signum:
                     name = signal.Signals(signum).name
                     raise RunInterrupted(
@@ -448,7 +493,7 @@ class Driver:
             simulated_time_s=stop * self.dt_s,
             restart=self.last_restart[1] if self.last_restart else None,
             callback=self.dispatcher.stats.as_dict() if self.dispatcher is not None else None,
-            final=self.gathered_state(), run_id=self.run_id)
+            final=self.gathered_state(), run_id=self.run_id, stopped=self._stopped_reason)
 
     def close(self):
         if self.lmp is not None:

@@ -5,7 +5,8 @@ Keys: ``status`` (running, completed, failed, interrupted), ``run_id``, ``steps`
 scene (name, sha256, content), ``inputs`` (the files the scene reads: path and sha256), ``deck_sha256``
 (the deck without comments, epd.content), ``file_sha256`` (name -> sha256 of every file the deck wrote into the
 folder, in.lammps included; ``--resume`` refuses a folder where one differs), versions, ``interaction``, output intervals, ``dt_limit_s``, deck
-``warnings``, ``table_report``, ``segments`` (one per ``epd run`` / ``--resume``, written at its start and updated at every
+``warnings``, ``table_report``, ``model_choices`` (what the effects resolved at build, e.g. the contact
+softening and its Hertz overlap), ``stopped`` (the decided-stop rule's record, docs/analysis.md), ``segments`` (one per ``epd run`` / ``--resume``, written at its start and updated at every
 restart: a segment killed without a word is ``killed`` after the next ``--resume``), ``last_restart``,
 ``restarts`` (name -> step, bytes, sha256, recorded when written), ``files`` (the deck's files),
 ``lammps_warnings`` (count and the distinct messages of log.lammps), ``error`` / ``failed_at_step``,
@@ -156,6 +157,7 @@ def base_json(driver, old: dict) -> dict:
         "dt_limit_s": finite_or_none(deck.dt_limit_s),
         "warnings": list(deck.warnings),
         "table_report": dict(deck.table_report),
+        "model_choices": dict(getattr(deck, "model_choices", {}) or {}),
         "files": sorted(deck.files),
         # a segment still "running" in the old record was killed without a word (SIGKILL, power cut): it ran
         # up to its last record (end_step, wall_time_s as of its last restart)
