@@ -170,6 +170,7 @@ def test_the_campaign_table_flags_a_run_the_rule_stopped(tmp_path):
     from pathlib import Path
 
     from epd.campaign import load_campaign, read_table, rows, write_table
+    from epd.scene import scene_from_dict
 
     repo = Path(__file__).resolve().parents[1]
     spec = {"base_scene": str(repo / "config" / "scenes" / "tiny.yaml"), "stop": "decided",
@@ -182,8 +183,10 @@ def test_the_campaign_table_flags_a_run_the_rule_stopped(tmp_path):
         run.mkdir(parents=True)
         ana.mkdir(parents=True)
         t = 0.002 if stopped is None else stopped["at_time_s"]
+        # the resolved scene: the table predicts t_c from it where the run did not coagulate
+        scene = scene_from_dict(p.run_scene(1)).to_dict()
         (run / "run.json").write_text(json.dumps({"mpi_ranks": 1, "simulated_time_s": t, "wall_time_s": 1.0,
-                                                  "stopped": stopped}))
+                                                  "stopped": stopped, "scene": scene}))
         (ana / "analysis.json").write_text(json.dumps({"final": {"state_resolved": "stable" if stopped is None
                                                                  else "coagulated"}, "t_c_s": None}))
     write_table(rows(man, tmp_path), man["axes"], tmp_path / "t.csv")
