@@ -37,7 +37,7 @@ def test_table_round_trip_and_summary_of_predicted_times(tmp_path):
     def row(pid, x, seed, tc, src, cls):
         return {"point": pid, axes[0]: x, "seed": seed, "mpi_ranks": 1, "state": "stable", "t_c_s": tc,
                 "t_c_source": src, "t_c_class": cls, "packing_density": None, "psi6": None, "deposit_count": 0,
-                "simulated_time_s": 2.0, "wall_time_s": 1.0, "run": "r"}
+                "simulated_time_s": 2.0, "stopped_at_s": None, "wall_time_s": 1.0, "run": "r"}
 
     rows = [row("pa", 0.2, 1, None, "predicted", "t_c > 30 s"), row("pa", 0.2, 2, None, "predicted", "t_c > 30 s"),
             row("pb", 0.8, 1, 5.6, "predicted", "t_c < 10 s"), row("pb", 0.8, 2, 0.9, "simulated", "t_c < 10 s"),
