@@ -1,4 +1,4 @@
-# Two entry points for users (see README):
+# Two entry points for users (see README.md):
 #   make demo   -- set up .venv if needed, run the default scene and draw it
 #   make test   -- set up .venv if needed, run the test suite
 # Everything installs from requirements.lock (exact pins) into .venv.
@@ -9,7 +9,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= results/default
 
-.PHONY: demo test lint venv clean-venv bench study report
+.PHONY: demo test lint venv clean-venv bench study report docs
 
 venv: $(STAMP)
 
@@ -34,13 +34,19 @@ lint: $(STAMP)
 bench: $(STAMP)
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; nice $(BIN)/python $$b || exit 1; done
 
-# the accuracy study's reduced version (README "Accuracy and cost"); the full one: accuracy_study.py --full -j 2
+# the accuracy study's reduced version (docs/studies/accuracy.md); the full one: accuracy_study.py --full -j 2
 study: $(STAMP)
 	nice $(BIN)/python benchmarks/accuracy_study.py --reduced
 
-# the reproduction report (docs/reproduction.md) from the runs of config/report.yaml (README "The reproduction report")
+# the reproduction report (docs/reproduction.md) from the runs of config/report.yaml (docs/studies/reproduction-report.md)
 report: $(STAMP)
 	nice $(BIN)/snakemake report --profile workflow/profiles/local --configfile config/report.yaml
+
+# the documentation site (docs/, Sphinx + MyST) into docs/_build/html: warnings are errors, every reference must
+# resolve (-n), and the linkcheck builder checks the links to files of the repository (web links are not fetched)
+docs: $(STAMP)
+	$(BIN)/sphinx-build -W --keep-going -n -q -b html -d docs/_build/doctrees docs docs/_build/html
+	$(BIN)/sphinx-build -W --keep-going -n -q -b linkcheck -d docs/_build/doctrees docs docs/_build/linkcheck
 
 clean-venv:
 	rm -rf $(VENV)

@@ -2,7 +2,7 @@
 
 Physics lives in :mod:`epd.physics` (pure numpy, SI units); LAMMPS decks are
 generated from scenes; analysis of dumps lives in :mod:`epd.analysis`.
-See ``../shared/physics.md`` in the project documents and the README.
+The documentation site (``make docs``, sources in docs/) has the guide, the physics and this API.
 """
 
 __version__ = "0.1.0"

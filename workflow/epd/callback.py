@@ -187,7 +187,7 @@ class Dispatcher:
 
         The callback is registered through the C library directly (not ``lmp.set_fix_external_callback``,
         whose wrapper builds three numpy arrays from raw pointers on every call): the dispatcher reads
-        the same arrays through its cached views (:meth:`_atom`), which costs nothing per call.
+        the same arrays through its cached views (``_atom``), which costs nothing per call.
         """
         lmp = self.lmp
 

@@ -19,7 +19,7 @@ import sys
 from . import __version__
 from .errors import InputError, RunInterrupted, SimulationError, UserError, one_line
 
-__all__ = ["COMMANDS", "UserError", "build_parser", "error_line", "main"]
+__all__ = ["COMMANDS", "UserError", "build_parser", "cli_reference_markdown", "error_line", "main"]
 
 COMMANDS = [
     "potential",
@@ -81,6 +81,40 @@ def _prints() -> bool:
     from .run.mpi import detect_launch
 
     return detect_launch().rank == 0
+
+
+def cli_reference_markdown(width: int = 100) -> str:
+    """docs/reference/cli.md: the ``--help`` of every command and subcommand, from the parsers themselves.
+
+    ``width`` fixes argparse's line width (it otherwise follows the terminal), so the page is the same everywhere.
+    """
+    import os
+
+    def walk(parser: argparse.ArgumentParser, level: int) -> list[str]:
+        out = [f"{'#' * level} `{parser.prog}`", "", "```text", parser.format_help().rstrip(), "```", ""]
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for sub in dict.fromkeys(action.choices.values()):  # aliases name one parser more than once
+                    out += walk(sub, min(level + 1, 3))
+        return out
+
+    columns = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = str(width + 2)
+    try:
+        lines = ["# Command-line reference", "",
+                 "Generated from the argparse parsers by `epd.cli.cli_reference_markdown()` "
+                 "(tests/test_docs.py keeps this page in sync: regenerate with `.venv/bin/python -c "
+                 "'from epd.cli import cli_reference_markdown as f; print(f(), end=\"\")' > docs/reference/cli.md`).",
+                 "Every command prints one line naming the field, the value and the allowed range on bad input "
+                 "(exit 2), one line naming the scene, the step and the likely cause on a failed run (exit 1), "
+                 "and never a traceback (`epd --debug ...` shows it).", ""]
+        lines += walk(build_parser(), 2)
+    finally:
+        if columns is None:
+            del os.environ["COLUMNS"]
+        else:
+            os.environ["COLUMNS"] = columns
+    return "\n".join(lines).rstrip() + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:

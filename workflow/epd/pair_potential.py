@@ -11,8 +11,8 @@ energy (J) and force (N, + = repulsive) of the surface gap h (m), vectorised ove
 
 Cutoff rule (``cutoff_gap``). LAMMPS applies no force beyond a table's last point, so the particles feel
 V_felt(h) = V(h) - V(h_cut) for h < h_cut and 0 beyond: the force integrated inward from the cutoff. The table
-cutoff is the smallest gap h_cut beyond which the omitted work sum_terms int_h^inf |F_term| dh stays below
-``numerics.cutoff_tolerance_kT`` (default 0.05 kT) for every pair of states. That bound covers |V| of every term
+cutoff is the smallest gap h_cut beyond which the omitted work sum_terms int_h^inf ``|F_term|`` dh stays below
+``numerics.cutoff_tolerance_kT`` (default 0.05 kT) for every pair of states. That bound covers ``|V|`` of every term
 and of the total beyond h_cut and the shift V(h_cut) of the felt energy inside it, for van der Waals and double
 layer alike. When ``numerics.max_cutoff_nm`` caps it, the energy still omitted at the cap is reported (the deck
 warns).
@@ -120,7 +120,7 @@ class Potential:
 
 
 def omitted_work(terms: Sequence[Term], h_min_m: float, n: int = 4000) -> tuple[np.ndarray, np.ndarray]:
-    """Gaps h (m, log grid from h_min to H_FAR_M) and sum_terms int_h^inf |F_term| dh (J) at each."""
+    """Gaps h (m, log grid from h_min to H_FAR_M) and sum_terms int_h^inf ``|F_term|`` dh (J) at each."""
     h = np.geomspace(h_min_m, H_FAR_M, n)
     total = np.zeros_like(h)
     for t in terms:
@@ -171,7 +171,7 @@ def cutoff_gap(term_sets: Sequence[Sequence[Term]], h_min_m: float, tolerance_J:
 
 
 def omitted_work_at(terms: Sequence[Term], h_min_m: float, h_m: float) -> float:
-    """sum_terms int_{h_m}^inf |F_term| dh (J)."""
+    """sum_terms int_{h_m}^inf ``|F_term|`` dh (J)."""
     h = np.geomspace(max(h_m, h_min_m), max(H_FAR_M, 10 * h_m), 4000)
     lnh = np.log(h)
     out = 0.0

@@ -255,7 +255,7 @@ def _floor(spec: PairSpec) -> float:
 
 
 def measure_error(spec: PairSpec, segments: Sequence[TableSegment], floor: float) -> float:
-    """Worst |F_table - F| / max(|F|, floor) over points between every segment's knots."""
+    """Worst ``|F_table - F|`` / max(``|F|``, floor) over points between every segment's knots."""
     probes = np.unique(np.concatenate([_probe_points(s.r_inner, s.r_cut, s.n, s.spacing) for s in segments]))
     # the segments' inner ends may lie below spec.r_inner (knot alignment); measure on spec's range
     probes = probes[(probes >= spec.r_inner) & (probes < spec.r_cut)]
@@ -272,7 +272,7 @@ def tabulate_pairs(specs: Sequence[PairSpec], rel_tol: float = 1e-3, n_min: int 
 
     Returns the tables and the N of each segment level ([N] or [N_near, N_far]); N grows by
     factors of 1.5 from n_min, then is bisected to within 3 % of the smallest N, until every table meets ``rel_tol`` (worst relative force error
-    between knots, |F| floored at each spec's force_floor). Raises InputError naming the
+    between knots, ``|F|`` floored at each spec's force_floor). Raises InputError naming the
     tolerance when n_max points are not enough.
 
     With a ``cache`` (:class:`TableCache`) and a ``key`` on every spec, the N found and each table (values and

@@ -20,7 +20,7 @@ Modules: :mod:`.dump` (reading, units, corrupt frames), :mod:`.laguerre` (power 
 :mod:`.order` (psi6, Q6), :mod:`.profiles`, :mod:`.bonds` (DLVO well of each pair),
 :mod:`.clusters` (sizes, fractal dimension), :mod:`.state` (stable / flocculated / coagulated,
 t_c), :mod:`.pipeline` (all at once, JSON and CSV). The criteria are in the module docstrings
-and in README.md beside this file.
+and in docs/analysis.md.
 """
 
 from .base import AnalysisGroup, FrameAnalysis, FrameSource, run_analyses

@@ -37,6 +37,7 @@ from ..errors import InputError
 from .dump import DumpFrameError, DumpTrajectory, Frame
 
 ON_ERROR = ("raise", "keep")
+#: keyword options an analysis passes on to :class:`DumpTrajectory` when it opens a dump itself
 READER_OPTIONS = ("run_json", "length_unit", "dt_s", "radius_m", "dimension", "interaction", "cathode")
 
 

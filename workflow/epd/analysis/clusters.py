@@ -7,7 +7,7 @@ particles or a selection (e.g. the suspension ahead of the deposit); with
 parameters), the contacts of :func:`~epd.analysis.neighbors.contacts` instead (clusters by
 distance; ``results.bonded_by`` says which). Periodic directions are
 respected: each cluster is unwrapped along its bonds (minimum image) before its centre and
-radius of gyration Rg = sqrt(<|p - p_cm|^2>) (centres, equal weights) are computed.
+radius of gyration Rg = sqrt(<``|p - p_cm|^2``>) (centres, equal weights) are computed.
 
 Fractal dimension, from radius-of-gyration scaling N ~ Rg^D:
 

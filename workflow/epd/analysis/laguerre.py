@@ -1,11 +1,11 @@
 """Laguerre (power) tessellation in 2D and 3D from scipy's ConvexHull of lifted points.
 
-The power distance of a point x to particle i is |x - p_i|^2 - a_i^2. The cell of i holds the
+The power distance of a point x to particle i is ``|x - p_i|^2`` - a_i^2. The cell of i holds the
 points nearer to i in that sense than to any other particle; for equal radii the tessellation
 is the ordinary Voronoi one, and for unequal radii the cell walls are the radical planes, which
 never cut a particle unless particles overlap (Gellatly & Finney 1982; Okabe et al. 2000 §3.1).
 
-Construction: lift each point to (p, |p|^2 - a^2) in d+1 dimensions; the lower facets of the
+Construction: lift each point to (p, ``|p|^2`` - a^2) in d+1 dimensions; the lower facets of the
 convex hull form the regular (weighted Delaunay) triangulation, and the facet with plane
 z = g.x + c has as its dual vertex the power centre g/2. A cell's walls are dual to the
 triangulation's edges: in 2D the segment between the centres of the two triangles sharing an

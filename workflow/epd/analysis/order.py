@@ -7,12 +7,12 @@
 over the neighbours k of j (see :mod:`epd.analysis.neighbors`; default: Laguerre neighbours
 weighted by the shared wall length, Mickel et al. 2013, so that the zero-length walls of a
 square lattice do not count), theta_jk the angle of p_k - p_j to the x axis. NaN for a
-particle without neighbours. Global psi6 = |mean_j psi6_j| over the selected particles: the
+particle without neighbours. Global psi6 = ``|mean_j psi6_j|`` over the selected particles: the
 modulus of the mean (sensitive to a common orientation, -> 0 for random or polycrystalline
 packings), not the mean modulus (which is also reported, as ``psi6_local_mean``).
 
 3D, Steinhardt et al. (1983): q_lm(i) = sum_j w_ij Y_lm(r_ij) / sum_j w_ij,
-q_l(i) = sqrt(4 pi/(2l+1) sum_m |q_lm(i)|^2); global Q_l = sqrt(4 pi/(2l+1) sum_m |<q_lm>|^2) with
+q_l(i) = sqrt(4 pi/(2l+1) sum_m ``|q_lm(i)|^2``); global Q_l = sqrt(4 pi/(2l+1) sum_m ``|<q_lm>|^2``) with
 <q_lm> the mean of q_lm(i) over the selection (as freud ``Steinhardt.order``). l = 6: FCC 0.5745,
 HCP 0.4848, BCC 0.5106 (with 12, 12, 8 neighbours), liquid ~ 0.
 
@@ -64,12 +64,12 @@ def qlm(nlist: NeighborList, l: int = 6) -> np.ndarray:  # noqa: E741
 
 
 def ql_from_qlm(q: np.ndarray, l: int = 6) -> np.ndarray:  # noqa: E741
-    """q_l = sqrt(4 pi/(2l+1) sum_m |q_lm|^2) along the last axis."""
+    """q_l = sqrt(4 pi/(2l+1) sum_m ``|q_lm|^2``) along the last axis."""
     return np.sqrt(4.0 * np.pi / (2 * l + 1) * np.sum(np.abs(q) ** 2, axis=-1))
 
 
 def global_psi(psi: np.ndarray) -> float:
-    """|mean psi_j| over the finite entries (NaN if none)."""
+    """``|mean psi_j|`` over the finite entries (NaN if none)."""
     ok = np.isfinite(psi)
     return float(np.abs(psi[ok].mean())) if ok.any() else float("nan")
 
@@ -96,7 +96,7 @@ class BondOrder(FrameAnalysis):
     ``settings`` (:class:`DepositSettings`, also the contact gap of the coordination number).
 
     Results per frame: ``order`` (global psi6 in 2D, Q6 in 3D), ``psi6`` / ``q6`` (the same under
-    its own name), ``order_local_mean`` (mean |psi6_j| or mean q6(i)), ``coordination_mean``
+    its own name), ``order_local_mean`` (mean ``|psi6_j|`` or mean q6(i)), ``coordination_mean``
     (mean contact number in the selection), ``n_selected``. Last frame: ``last_particle_order``
     (N,) (complex psi6_j in 2D; real q6(i) in 3D), ``last_coordination`` (N,) int,
     ``last_mask`` (N,).

@@ -30,7 +30,7 @@ METHODS = ("voronoi", "exact")
 def measure_below(t, a, dimension: int):
     """Area (2D) or volume (3D) of a disk/sphere of radius ``a`` below height ``t`` from its centre.
 
-    2D: a^2 acos(-t/a) + t sqrt(a^2 - t^2); 3D: pi (a + t)^2 (2a - t)/3; clipped for |t| > a.
+    2D: a^2 acos(-t/a) + t sqrt(a^2 - t^2); 3D: pi (a + t)^2 (2a - t)/3; clipped for ``|t|`` > a.
     """
     a = np.asarray(a, dtype=float)
     t = np.clip(np.asarray(t, dtype=float), -a, a)

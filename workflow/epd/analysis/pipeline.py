@@ -46,6 +46,7 @@ from .packing import PackingDensity
 from .profiles import Profiles
 from .state import StateCriteria, SuspensionState
 
+#: the keys every per-frame row (``rows``) holds at least
 FRAME_KEYS = (
     "frame", "step", "time_s", "n_particles", "deposit_count", "front_mean_m", "front_max_m", "front_roughness_m",
     "band_lo_m", "band_hi_m", "n_band", "packing_density", "local_density_mean", "psi6", "q6",

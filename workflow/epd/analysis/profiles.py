@@ -6,8 +6,8 @@ plane to the top of the box, fixed for the whole run. Per frame and bin:
 - ``area_fraction``: the exact area (volume) fraction of particle material in the bin (each
   disk/sphere split exactly between the bins it spans), the true phi(y);
 - ``local_density``: mean Laguerre local density v_i / V_i of the particles centred in the bin;
-- ``order_local``: mean |psi6_j| (2D) or mean q6(i) (3D) of those particles;
-- ``order_global``: |mean psi6_j| (2D) or Q6 of their mean q_6m (3D);
+- ``order_local``: mean ``|psi6_j|`` (2D) or mean q6(i) (3D) of those particles;
+- ``order_global``: ``|mean psi6_j|`` (2D) or Q6 of their mean q_6m (3D);
 - ``count``: particles centred in the bin; ``coordination``: their mean contact number.
 
 Empty bins hold NaN (count 0). Arrays are (n_kept, n_bins): per bin, not per particle. With

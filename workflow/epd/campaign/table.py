@@ -26,6 +26,7 @@ from ..provenance import git_state
 STATES = ("stable", "flocculated", "coagulated")
 #: t_c classes of the paper's Fig. 4 (upper bounds in s); runs where t_c was not reached form a 4th
 TC_CLASSES = ((10.0, "t_c < 10 s"), (30.0, "t_c < 30 s"), (math.inf, "t_c > 30 s"))
+#: the 4th t_c class: runs where t_c was not reached
 TC_NOT_REACHED = "t_c not reached"
 FIXED = ["seed", "mpi_ranks", "state", "t_c_s", "packing_density", "psi6", "deposit_count",
          "simulated_time_s", "wall_time_s", "run"]

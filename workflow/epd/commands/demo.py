@@ -1,4 +1,4 @@
-"""``epd demo``: the README's main job on the small default scene.
+"""``epd demo``: the main job on the small default scene (``make demo``).
 
 Prints and plots the physics of the default scene's conditions (the DLVO landscape and the pH
 profile in front of the cathode, both closures), then runs the small ``default`` scene with
@@ -28,7 +28,7 @@ def _default_conditions() -> dict:
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("demo", help="the main job on the small default scene (README)",
+    p = subparsers.add_parser("demo", help="the main job on the small default scene (make demo)",
                               description=__doc__.splitlines()[0],
                               formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("-o", "--output", default="results/default", help="output folder")

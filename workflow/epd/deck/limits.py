@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 BARRIER_KT = 15.0
 #: Largest multiple of the smallest limit a time step may take (numerics.dt_safety, an explicit dt_s). The limits
 #: are accuracy limits: for a gamma/k limit, overdamped explicit Euler multiplies a contact's deviation by
-#: 1 - dt k/gamma per step, monotone up to 1x, oscillating but decaying below 2x (|1 - 1.8| = 0.8 per step), growing
+#: 1 - dt k/gamma per step, monotone up to 1x, oscillating but decaying below 2x (``|1 - 1.8|`` = 0.8 per step), growing
 #: beyond. 1.8 keeps a 10 % margin under 2 for the stiffness at the largest load; the reduced accuracy study kept
 #: the three paper scenes' outcomes at 2x and lost paper_stable at 4x. A limit may cap it lower where a smaller
 #: margin was measured (Model.dt_limit_caps: the unbonded contact at 1.4x, a contact bonded by a reachable primary

@@ -91,9 +91,9 @@ def table_range_um(model, ci, cj):
 
 
 def force_floor_lammps(model, fmax_lammps: float = 0.0) -> float:
-    """|F| floor of the relative table error (LAMMPS force units).
+    """``|F|`` floor of the relative table error (LAMMPS force units).
 
-    max(1e-3 x the largest |F| of any table at h >= h_min, 0.01 kT kappa_max): near the barrier the
+    max(1e-3 x the largest ``|F|`` of any table at h >= h_min, 0.01 kT kappa_max): near the barrier the
     total force crosses zero between a vdW and an EDL force that are each orders of magnitude larger,
     so a relative error of the total is meaningless there; below the floor errors count as absolute
     (tolerance x floor, e.g. 1e-4 x 1.6e-11 N = 1.6e-15 N for the paper's particles, far below kT kappa).

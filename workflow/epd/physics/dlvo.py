@@ -84,10 +84,11 @@ def _held_below(h, h_floor, energy_raw, force_raw):
 
 
 def vdw_energy(h, a1, a2, hamaker_J=ZRO2_HAMAKER, h_min=H_MIN_DEFAULT):
-    """Van der Waals energy of two spheres (J), paper Eq. 5, unequal radii allowed.
+    """Van der Waals energy of two spheres (J), paper Eq. 5, unequal radii allowed::
 
-    V = -(H/6) [2a1a2/(h^2+2h(a1+a2)) + 2a1a2/(h^2+2h(a1+a2)+4a1a2)
-                + ln((h^2+2h(a1+a2))/(h^2+2h(a1+a2)+4a1a2))].
+        V = -(H/6) [2a1a2/(h^2+2h(a1+a2)) + 2a1a2/(h^2+2h(a1+a2)+4a1a2)
+                    + ln((h^2+2h(a1+a2))/(h^2+2h(a1+a2)+4a1a2))].
+
     Computed without cancellation at large h (series), held-force continuation below h_min.
     """
     _check_h_min(h_min)

@@ -237,7 +237,7 @@ class ProfileComparison:
     """Linear (Eq. 13) vs exact (ierfc) profile at one time.
 
     inventories in mol/m^2, ``inventory_ratio`` = linear/exact (= 2/pi), ``max_abs_difference_mol_m3``
-    = max_x |Delta_exact - Delta_linear| at ``x_of_max_difference_m``, ``nernst_layer_m`` = delta_N.
+    = max_x ``|Delta_exact - Delta_linear|`` at ``x_of_max_difference_m``, ``nernst_layer_m`` = delta_N.
     """
 
     t_s: float
@@ -448,7 +448,7 @@ class LocalState:
         return 1.0 / self.kappa_per_m
 
     def charge_imbalance(self) -> np.ndarray:
-        """sum z_i c_i / sum |z_i| c_i (dimensionless, 0 for an electroneutral state)."""
+        """sum z_i c_i / sum ``|z_i|`` c_i (dimensionless, 0 for an electroneutral state)."""
         num = sum(z * c for z, c in zip(ION_VALENCES, self.concentrations, strict=True))
         den = sum(abs(z) * c for z, c in zip(ION_VALENCES, self.concentrations, strict=True))
         return num / den

@@ -9,7 +9,7 @@ interval midpoint, and then evaluates all of them for N particles with a handful
 (no search; two gathers), instead of the ~40 small array operations of the exact chain.
 This is what makes the callback's fixed cost per call small (benchmarks/bench_callback.py).
 
-Accuracy: by default |pH error| <= 1e-10 and |error| <= 1e-9 (|f| + max |f|) for zeta, kappa and the
+Accuracy: by default ``|pH error|`` <= 1e-10 and ``|error|`` <= 1e-9 (``|f|`` + max ``|f|``) for zeta, kappa and the
 drift force (relative, with an absolute floor since zeta and the force change sign at the IEP),
 checked against the exact functions at every sub-interval midpoint (where the error of a linear
 interpolant of a function with a continuous second derivative is largest). Delta = 0 (the bulk, and every
@@ -40,8 +40,8 @@ class ExcessTable:
     Parameters
     ----------
     fn : callable(excess array of shape (n,)) -> array of shape (k, n), the exact functions
-    hi : upper end of the tabulated excess (mol/m^3); :meth:`__call__` extends the table on demand
-    abs_tol, rel_tol : sequences of length k: row k is accurate to abs_tol[k] + rel_tol[k] |f_k|
+    hi : upper end of the tabulated excess (mol/m^3); ``__call__`` extends the table on demand
+    abs_tol, rel_tol : sequences of length k: row k is accurate to abs_tol[k] + rel_tol[k] ``|f_k|``
     """
 
     def __init__(self, fn: Callable[[np.ndarray], np.ndarray], hi: float, abs_tol: Sequence[float],

@@ -17,6 +17,7 @@ from ..errors import InputError
 CANVASES = {".png": FigureCanvasAgg, ".pdf": FigureCanvasPdf}
 #: colours of the bond kinds (none, secondary, primary)
 BOND_COLORS = {"none": "0.75", "secondary": "tab:blue", "primary": "tab:red"}
+#: marker of each suspension state in the phase diagrams
 STATE_MARKERS = {"stable": "o", "flocculated": "^", "coagulated": "s", "undetermined": "x", "unknown": "."}
 
 

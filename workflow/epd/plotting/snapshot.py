@@ -3,7 +3,7 @@
 Particles are ``EllipseCollection`` circles in data units (um), so their size on the page is
 their true size; periodic images are drawn where a particle crosses the x faces. Colourings:
 
-- ``"psi6"``: |psi6_j| (2D) or q6(i) (3D) on a colour scale 0..1;
+- ``"psi6"``: ``|psi6_j|`` (2D) or q6(i) (3D) on a colour scale 0..1;
 - ``"bond"``: the strongest DLVO bond of each particle (primary red, secondary blue, none grey),
   with the primary and secondary bonds drawn as dark lines between the centres;
 - ``"density"``: the Laguerre local packing density 0.3..0.95;

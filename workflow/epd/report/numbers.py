@@ -10,7 +10,7 @@ them from the runs' files alone:
   ``benchmark.run.<col>`` / ``benchmark.analyze.<col>`` (the Snakemake benchmark TSV of the run's jobs);
 - ``stat``: ``mean``, ``std`` (sample, n >= 2), ``min``, ``max``, ``median``, ``sum``, ``value`` (all
   runs agree), ``n`` (runs), ``count`` (runs whose value equals ``match``), ``mean_diff`` / ``abs_mean_diff``
-  / ``ratio_of_means`` / ``diff_in_se`` (against the runs ``runs_ref``; ``diff_in_se`` is |mean - mean_ref| over
+  / ``ratio_of_means`` / ``diff_in_se`` (against the runs ``runs_ref``; ``diff_in_se`` is ``|mean - mean_ref|`` over
   its standard error sqrt(s^2/n + s_ref^2/n_ref), Welch's, null unless both sides have two runs or more);
 - the rendered value is ``scale * stat + offset``, formatted with ``fmt`` (a format spec) into ``text``.
 
