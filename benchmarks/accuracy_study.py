@@ -17,13 +17,13 @@ density, psi6, deposit count, primary-bound fraction and t_c. For each knob and 
 Outputs in OUT (default benchmarks/results/study): runs/<id>/result.json (one per run, reused when
 the study is restarted: the study is resumable), study.csv (one row per state x knob), the Pareto
 plot pareto.png (per state: CPU over the reference's vs the worst |mean paired difference| in seed
-spreads), README_table.md and README_table_paired.md (the README's table: each setting paired with the
+spreads), README_table.md and README_table_paired.md (the study page's tables: each setting paired with the
 reference of the same seed, in spreads of the references of its own seeds, with the paired t).
 
-The runs behind the README's full-study rows since fe3e76b are committed, a few kB each, in
-benchmarks/records/study_full (``--report --record DIR`` writes such a record): ``--report --runs
-benchmarks/records/study_full`` tabulates and plots them again without running anything, and
-tests/test_benchmarks.py checks that the README's rows are the record's, and the record current.
+The runs behind the full study's recorded rows are committed, a few kB each, in benchmarks/records/study_full
+(``--report --record DIR`` writes such a record): ``--report --runs benchmarks/records/study_full --page FILE``
+tabulates and plots them again without running anything and writes the table of docs/studies/accuracy.md, and
+tests/test_benchmarks.py checks that the page's table is the record's, and the record current.
 
     nice .venv/bin/python benchmarks/accuracy_study.py --reduced   # <= 40 min of one core (2 seeds)
     .venv/bin/python benchmarks/accuracy_study.py --full -j 2      # every knob, 4 seeds, 300 particles
@@ -31,7 +31,8 @@ tests/test_benchmarks.py checks that the README's rows are the record's, and the
     .venv/bin/python benchmarks/accuracy_study.py --report         # tables and plot from the runs so far
     .venv/bin/python benchmarks/accuracy_study.py --full --settings 0.2/kappa   # one knob (and the references)
     .venv/bin/python benchmarks/accuracy_study.py --full --settings "preset balanced" --seeds 15 16  # more pairs
-    .venv/bin/python benchmarks/accuracy_study.py --full --report --runs benchmarks/records/study_full --out /tmp/s
+    .venv/bin/python benchmarks/accuracy_study.py --full --report --runs benchmarks/records/study_full --out /tmp/s \
+        --page docs/studies/_includes/study_full_paired.md          # the study page's table from the record
 """
 
 from __future__ import annotations
@@ -498,7 +499,7 @@ def paired_rows(results: list[dict]) -> list[dict]:
 
 
 def paired_table(results: list[dict]) -> str:
-    """The README's table of :func:`paired_rows`. A cell is the mean difference over the pairs, then in brackets
+    """The study page's table of :func:`paired_rows`. A cell is the mean difference over the pairs, then in brackets
     that difference in seed spreads of the reference (its standard deviation over the row's seeds) and the paired
     t (mean / standard error of the differences; "identical runs" when every pair is equal); dt is the runs'
     time step, CPU their own over the reference's. One table per set of outcomes."""
@@ -543,7 +544,7 @@ def report(out: Path, results: list[dict]) -> list[dict]:
                                               "t_c_s_err", "t_c_s_spread"],
              "accuracy study: one knob at a time against the reference")
     C.write_csv(out, "study", [{c: r.get(c, "") for c in cols} for r in rows])
-    # README table: each outcome as "mean (error vs reference)", the reference row with its seed spread
+    # the reduced study's table (docs/studies/accuracy.md): each outcome as "mean (error vs reference)", the reference row with its seed spread
     def cell(r, k):
         m = r.get(k)
         if m is None:
@@ -574,14 +575,14 @@ def report(out: Path, results: list[dict]) -> list[dict]:
 
 
 #: the paired difference (in seed spreads of the reference) that settings finer than the reference reach with
-#: 4 seeds in the full study (README "What the comparison resolves"): below it a difference is not resolved
+#: 4 seeds in the full study (docs/studies/accuracy.md "What the comparison resolves"): below it a difference is not resolved
 RESOLVED_SPREADS = 2.0
 
 
 def pareto_plot(path: Path, prows: list[dict]) -> None:
     """Cost against accuracy, one panel per state: each setting's CPU over its references' (x, log) against its
     worst outcome difference, |mean paired difference| / the references' seed spread (y: the brackets of the
-    README table); the band below ``RESOLVED_SPREADS`` is what finer settings move too. A setting some of whose
+    study page's table); the band below ``RESOLVED_SPREADS`` is what finer settings move too. A setting some of whose
     runs stopped is a red cross labelled with the count; one whose runs all stopped or were refused has no point."""
     import matplotlib
 
@@ -650,6 +651,9 @@ def main(argv=None):
     ap.add_argument("--record", type=Path, metavar="DIR",
                     help="with --report: also copy each reported run's result.json and run.json (without its table "
                     "report) to DIR, a record small enough to commit (benchmarks/records/study_full)")
+    ap.add_argument("--page", type=Path, metavar="FILE",
+                    help="with --report: also write the paired table to FILE, the table the study page includes "
+                    "(docs/studies/_includes/study_full_paired.md)")
     args = ap.parse_args(argv)
     if args.record and not args.report:
         raise SystemExit("accuracy_study: --record needs --report (it records the runs already done)")
@@ -682,6 +686,8 @@ def main(argv=None):
             raise SystemExit(f"accuracy_study: --report: no runs in {runs}; run the study first (without --report)")
         if args.record:
             record(results, runs, args.record)
+        if args.page:
+            args.page.write_text(paired_table(results))
         return report(out, results)
     t0 = time.perf_counter()
     with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:

@@ -43,7 +43,7 @@ def scene_for(n: int, base: str = "paper_stable", effects=EFFECTS, dimension: in
         d["domain"]["suspension"]["fraction"] = 0.2
     d["particles"]["count"] = n
     # pairs placed at the bulk barrier (6.9 nm) can cross it in the first steps; among 100,000
-    # particles some do, and fall into the primary minimum too fast for dt (see the README)
+    # particles some do, and fall into the primary minimum too fast for dt (docs/studies/presets.md)
     d["numerics"]["min_gap_nm"] = 50.0
     d["effects"] = list(effects)
     d["name"] = f"{base}_n{n}"

@@ -542,7 +542,7 @@ report:
       differs from the paper_* scenes: the contact softening {paper:softening_report} instead of {paper:softening_paper_scenes},
       because in the primary minimum the contacts set the time step. Its effect is measured here on a coagulating
       suspension, the case where it matters, against the same seeds at the paper scenes'' softening. The presets''
-      own errors are in the README (Accuracy and cost).'
+      own errors are in the accuracy study (docs/studies/accuracy.md).'
   - id: settings_preset
     kind: settings
     title: The balanced preset against the accurate one on the Fig. 3 triplet
@@ -575,7 +575,7 @@ report:
       contacts in the primary minimum, which grows as the contact softens. Here the contact softening is
       {paper:softening_softer} instead of {paper:softening_report} (tables from deeper overlaps, as the held Hertz
       overlap triples), three replicas of the same seeds at the balanced preset, against the Fig. 3 runs: the
-      model choice that would be needed to bring the triplet near its time goal (README, Accuracy and cost).'
+      model choice that would be needed to bring the triplet near its time goal (docs/studies/accuracy.md).'
   - id: differences
     kind: differences
     title: Where our results and the paper's differ, and why

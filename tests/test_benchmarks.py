@@ -230,22 +230,15 @@ def test_a_rows_spread_is_over_its_own_seeds():
 
 
 RECORD = BENCH / "records" / "study_full"
-README = BENCH.parent / "README.md"
+STUDY_TABLE = BENCH.parent / "docs" / "studies" / "_includes" / "study_full_paired.md"
 
 
-def _readme_section(title: str) -> list[str]:
-    text = README.read_text()
-    start = text.index(f"### {title}")
-    end = text.find("\n### ", start + 1)
-    return text[start:end].splitlines()
-
-
-def test_the_readme_full_study_rows_are_the_committed_record():
-    """The README's full-study table (stable and flocculated) holds every row of the committed record
-    (benchmarks/records/study_full: the runs' result.json and run.json) digit for digit, and every recorded run
-    still stands for its setting: the scene and time step it ran are what its spec resolves to now (the guard
+def test_the_study_pages_table_is_the_committed_record():
+    """The full study's table on docs/studies/accuracy.md (the file it includes) is what the committed record
+    (benchmarks/records/study_full: the runs' result.json and run.json) gives, byte for byte, and every recorded
+    run still stands for its setting: the scene and time step it ran are what its spec resolves to now (the guard
     that moves a stale run aside). A preset or default change that moves a recorded run fails here, so the
-    README's numbers cannot silently stop describing the code."""
+    page's numbers cannot silently stop describing the code."""
     import accuracy_study as A
 
     folders = sorted(p.parent for p in RECORD.glob("*/result.json"))
@@ -254,12 +247,17 @@ def test_the_readme_full_study_rows_are_the_committed_record():
     stale = [(f.name, why) for f, r in zip(folders, results, strict=True) if (why := A.stale_key(r["spec"], f))]
     assert not stale, (f"{len(stale)} recorded runs no longer stand for their settings (first: {stale[:2]}): run those "
                        "settings again (accuracy_study.py --full --settings LABEL), record them (--report --record "
-                       "benchmarks/records/study_full) and update their README rows")
-    readme = {tuple(c.strip() for c in ln.split("|")[1:4]): ln
-              for ln in _readme_section("The full study: stable and flocculated states") if ln.startswith("| ")}
-    rows = [ln for ln in A.paired_table(results).splitlines() if ln.startswith("| stable") or ln.startswith("| flocc")]
+                       "benchmarks/records/study_full) and regenerate the page's table (--page)")
+    table = A.paired_table(results)
+    rows = [ln for ln in table.splitlines() if ln.startswith("| stable") or ln.startswith("| flocc")]
     assert len(rows) >= 25
-    for ln in rows:
-        key = tuple(c.strip() for c in ln.split("|")[1:4])
-        assert key in readme, f"README lacks the recorded row {key}"
-        assert readme[key] == ln, f"README row {key}:\n  README: {readme[key]}\n  record: {ln}"
+    assert STUDY_TABLE.read_text() == table, (
+        f"{STUDY_TABLE.relative_to(BENCH.parent)} is not the record's table; regenerate it: .venv/bin/python "
+        "benchmarks/accuracy_study.py --full --report --runs benchmarks/records/study_full --out /tmp/study "
+        f"--page {STUDY_TABLE.relative_to(BENCH.parent)}")
+    page = (BENCH.parent / "docs" / "studies" / "accuracy.md").read_text()
+    assert "```{include} _includes/study_full_paired.md" in page
+    # the page's hand-kept table of earlier rows repeats none of the recorded settings
+    earlier = page[page.index("### The rows whose runs are not kept"):].split("\n\n")[2]
+    recorded = {tuple(c.strip() for c in ln.split("|")[1:4]) for ln in rows}
+    assert not recorded & {tuple(c.strip() for c in ln.split("|")[1:4]) for ln in earlier.splitlines()[2:]}

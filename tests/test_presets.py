@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from epd.errors import InputError
 from epd.presets import PRESETS
 from epd.scene import SCHEMA, load_scene, scene_from_dict, shipped_scenes
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def _raw(**numerics):
@@ -181,3 +185,20 @@ def test_the_failure_message_names_dt_and_its_origin():
     assert msg.startswith("time step too large for the stiffest interaction: limit 5.46e-07 s, dt = 9.8e-07 s "
                           "(numerics.dt_safety 1.8 (preset fast)) = 1.8 x the limit; try 2.73e-07 s")
 
+
+
+def test_the_user_guides_preset_table_is_the_code():
+    """docs/guide/presets.md tabulates every preset's values: they are PRESETS' (the schema default where a
+    preset leaves a key out)."""
+    page = (REPO / "docs" / "guide" / "presets.md").read_text()
+    lines = [ln for ln in page.splitlines() if ln.startswith("| ")]
+    keys = [c.strip() for c in lines[0].split("|")[2:-1]]
+    assert keys == ["dt_safety", "well_resolution_debye", "table_tolerance", "state_bins", "callback_interval"]
+    table = {}
+    for ln in lines[1:]:
+        name, *cells = [c.strip() for c in ln.split("|")[1:-1]]
+        table[name] = dict(zip(keys, map(float, cells)))
+    assert set(table) == set(PRESETS)
+    for name, values in table.items():
+        for key, value in values.items():
+            assert value == PRESETS[name].get(key, SCHEMA["numerics"][key].default), (name, key)

@@ -1,9 +1,9 @@
 # The Fig. 3 triplet of issue 10 (stable, flocculated, coagulated; 300 particles, 3 seeds each) at the balanced
-# preset, and the same with the lever measured in the README for the coagulated point (a contact 6x softer;
+# preset, and the same with the lever measured in docs/studies/accuracy.md for the coagulated point (a contact 6x softer;
 # the other lever, the DLVO well at 0.2/kappa for stable and flocculated, is balanced's own since the 8-seed
 # rows of the accuracy study). Timed on 2 cores with
 #   nice .venv/bin/snakemake results/campaigns/fig3_triplet/table.csv --profile workflow/profiles/local --configfile config/campaigns/fig3_triplet.yaml
-# (and .../fig3_triplet_levers/table.csv); README "The Fig. 3 triplet at the balanced preset".
+# (and .../fig3_triplet_levers/table.csv); docs/studies/accuracy.md, "The Fig. 3 triplet at the balanced preset".
 scenes: []
 campaigns:
   fig3_triplet:

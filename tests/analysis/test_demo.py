@@ -1,4 +1,4 @@
-"""``epd demo`` (the README's ``make demo``) prints the headline numbers of a real run: the packing
+"""``epd demo`` (``make demo``) prints the headline numbers of a real run: the packing
 density and psi6 of the deposit and the state ahead of it, and draws the deposit."""
 
 import json
@@ -25,11 +25,13 @@ def test_demo_prints_numeric_packing_psi6_and_state(repo_root, tmp_path, capsys)
     assert 0.6 < final["packing_density"] < 0.91 and final["psi6"] > 0.7
     assert re.search(r"after 1 s: \d+ of 140 particles in the deposit", text)
     assert (out / "deposit.png").stat().st_size > 10_000
-    # the README quotes the demo's headline: it must be what the demo prints (rerun and paste when it changes)
-    readme = (repo_root / "README.md").read_text()
-    for line in text.splitlines():
-        if line.startswith(("  after 1 s:", "  deposit packing density", "  deposit psi6", "  suspension ahead")):
-            assert line in readme, f"README.md does not quote the demo's line {line!r}"
+    # Getting started quotes the demo's headline: it must be what the demo prints (rerun and paste when it changes)
+    page = (repo_root / "docs" / "getting-started.md").read_text()
+    headline = [ln for ln in text.splitlines()
+                if ln.startswith(("  after 1 s:", "  deposit packing density", "  deposit psi6", "  suspension ahead"))]
+    assert len(headline) == 4, text
+    assert "```text\n" + "\n".join(headline) + "\n```" in page, \
+        "docs/getting-started.md does not quote the demo's headline:\n" + "\n".join(headline)
     # a second demo into the same folder analyses the completed run again and never overwrites it
     before = (out / "run" / "dump.lammpstrj").stat().st_mtime_ns
     assert main(["demo", "-o", str(out), "--no-progress"]) == 0
