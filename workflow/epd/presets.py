@@ -8,43 +8,18 @@ Presets set only resolution knobs (time-step safety, DLVO well resolution, table
 callback interval), never the model approximations a scene states itself (``h_min_nm``, ``contact_softening``,
 cutoffs), whose effect on the outcomes the accuracy study reports separately.
 
-The values rest on the full accuracy study (``benchmarks/accuracy_study.py --full``: 300 particles at 10x the
-paper's current, 0.5 s for the stable and flocculated states and 0.1 s for the coagulated one, 4 seeds (8 for
-balanced), each setting paired with the reference of the same seed; README "Presets"; the runs of its rows since
-fe3e76b are in benchmarks/records/study_full):
+Three presets, from finest to coarsest:
 
-- ``balanced`` (since the 8-seed rows of the full study; before: ``dt_safety`` 1.4 with the schema's well at 0.1/kappa, study row
-  ``balanced before (dt_safety 1.4, well 0.1/kappa)``): the DLVO well resolved at 0.2/kappa and ``dt_safety`` 1.2.
-  Over 8 seeds on each scene (16 of 16 ran) within 0.3 seed spreads of the reference on every outcome (paired
-  |t| <= 0.5), at 0.20x the reference's CPU on the flocculated scene and 0.37x on the stable one; the balanced
-  before took 0.29x and 0.30x and lowered psi6 by 0.180 (t -2.7) and 0.064. With the coarse well the contact
-  limit binds: at 1.38x it (``dt_safety`` 1.4) 1 of 8 flocculated runs stopped and 7 lost packing (-0.032), at
-  1.2x none of 36 runs of three rows stopped. On the coagulated scene its time step is the hard cluster limit,
-  as before (3.8e-8 s): f_primary within 1.3 spreads, t_c within 0.2 (4 seeds, the same deck).
-- ``fast``: coarser tables (1e-2) and fewer state bins (4), ``dt_safety`` 1.8: state kept in every run,
-  packing within 1.4 spreads, psi6 -0.16 (flocculated), at 0.22x (flocculated) and 0.20-0.33x (stable) the CPU.
-  It keeps the well at 0.1/kappa: with the coarse well its contact limit binds at 1.38x, which stopped 2 of 24
-  flocculated runs over all rows. So on a flocculated scene, where the well binds, balanced is now as cheap as
-  fast and closer to accurate; fast saves where the contact binds and in set-up (fewer tables).
-- ``dt_safety`` (a multiple of the smallest limit; at most ``epd.deck.limits.DT_SAFETY_MAX`` = 1.8): 1x and 2x
-  the well-resolution limit cost the flocculated deposit at most 1.6 spreads; 2x the contact limit lost one
-  stable run of four ("Pair distance < table inner cutoff"), 1.8x none, and 1.8x the contact limit stopped all four
-  flocculated runs (with the well at 0.2/kappa, where it binds), 1.38x (1.4 rounded down) 2 of 24 there and none
-  of 32 stable ones: so the unbonded contact limit takes at most 1.4x (``effects.contact.SOFT_CONTACT_SAFETY_MAX``)
-  and fast's 1.8 applies in full to the other limits. Hard
-  limits (contacts that carry the DLVO attraction in the primary minimum) are never scaled above 1x: 1.4x the
-  cluster contact limit stopped 4 of 4 coagulated runs (2x: 4 of 4), while every other knob there was free.
-- ``well_resolution_debye`` 0.2 alone (dt_safety 1 or 1.2) lowers the flocculated packing by 0.031 over 4 and 8
-  seeds (t -3.3, -1.6): a bias balanced's other values do not show (its packing +0.002 over 8 seeds).
-- ``table_tolerance`` 1e-2 (fast) alone lowered the flocculated packing by 0.065 (4.2 spreads) in every seed at
-  0.97x the CPU; fast as a whole did not show it (-0.022). Kept, with its error stated.
-- The candidate "fast with table tolerance 1e-3 and the well at 0.2/kappa" (study row ``fast, tolerance 1e-3,
-  well 0.2/kappa``) was closer to the reference (flocculated packing -0.011, psi6 +0.043) at 0.14x its CPU, but
-  stopped 1 of 4 flocculated runs at 1.38x the contact limit, so it is not a preset: a preset must not stop; at
-  ``dt_safety`` 1.2 it ran 4 of 4 with psi6 -0.196 (t -3.9), no better than fast.
-- ``state_bins`` 2 and ``callback_interval`` 100 or 1000 were within 1.2 spreads (0.80-0.90x the CPU).
-- Coagulated: every numerics knob was free (state 4/4, within 1 spread); only dt at 1x the hard limit saves
-  much (0.45x), and no preset may go beyond it.
+- ``accurate``: the accuracy study's reference (half the smallest time-step limit, tables to 1e-3, 8 state bins,
+  the callback every 10 steps).
+- ``balanced``: the DLVO well resolved at 0.2/kappa and 1.2x the smallest limit, the accurate tables and bins,
+  the callback every 100 steps: the cheapest setting the study found indistinguishable from ``accurate``.
+- ``fast``: coarser tables (1e-2), 4 state bins and 1.8x the smallest limit (the unbonded contact limit is
+  capped lower, :data:`epd.effects.contact.SOFT_CONTACT_SAFETY_MAX`): cheaper set-up and steps, with errors the
+  study states.
+
+What each costs and how far it moves the outcomes is measured in the documentation's presets study
+(docs/studies/presets.md), from the runs recorded in ``benchmarks/records/study_full``.
 """
 
 from __future__ import annotations
@@ -55,7 +30,7 @@ PRESETS: dict[str, dict[str, object]] = {
     "accurate": {"dt_safety": 0.5, "table_tolerance": 1e-3, "table_max_points": 200000, "state_bins": 8,
                  "callback_interval": 10},
     # the shipped paper scenes' tables, bins and callback interval; the DLVO well at 0.2/kappa and dt 1.2x the
-    # limit (then usually the contact's): within 0.3 seed spreads of accurate on every outcome over 8 seeds
+    # limit (then usually the contact's): as close to accurate as the study resolves (docs/studies/presets.md)
     "balanced": {"dt_safety": 1.2, "well_resolution_debye": 0.2, "table_tolerance": 1e-3, "state_bins": 8,
                  "callback_interval": 100},
     # coarser tables and fewer state bins (cheaper set-up), dt 1.8x the limit

@@ -12,14 +12,10 @@ from ..physics import contact
 from .base import Effect
 
 OVERLAP_MARGIN = 3.0  # the tables reach this many times the Hertz overlap under the largest load
-#: The largest multiple of the unbonded overdamped contact limit gamma/k_Hertz that numerics.dt_safety may take. The
-#: limit assumes one load per contact; in a deposit under a strong field the lower contacts carry the drift of the
-#: particles above and are stiffer. Measured (benchmarks/accuracy_study.py --full, 300 particles at 10x the paper's
-#: current, 4 or 8 seeds each): 1.8x stopped 4 of 4 flocculated runs, 2x 1 of 4 stable ones ("Pair distance < table
-#: inner cutoff"); at 1.38x (what 1.4 gives after rounding dt down) none of 32 stable runs stopped and 2 of 24
-#: flocculated ones with the well at 0.2/kappa (where the contact limit binds) did. The margin is thin there: a run
-#: that stops says so with the step to use. At 1.2x none of 36 stopped (20 flocculated with the coarse well); a 1.2
-#: cap would move the stable and closure points of the report (9 decks), so it waits for a run of the report.
+#: The largest multiple of the unbonded overdamped contact limit gamma/k_Hertz that numerics.dt_safety may take.
+#: Lower than ``DT_SAFETY_MAX`` because the limit assumes one load per contact, while the lower contacts of a
+#: deposit under a strong field carry the drift of the particles above and are stiffer; the runs that set it are
+#: in the presets study (docs/studies/presets.md).
 SOFT_CONTACT_SAFETY_MAX = 1.4
 
 
@@ -58,8 +54,7 @@ class Contact(Effect):
     LAMMPS, under the overdamped integrator (no damping: the solvent damps): ``pair_style gran/hertz/history
     kn kt 0 0 mu 0`` with kn = (4/3) E* and kt = 8 G*, the same forces as ``granular hertz/material E 0 nu
     tangential mindlin NULL 0 mu`` (both tested against the formulas, tests/effects/test_effect_contact.py)
-    at 1.5x less pair time in a coagulated deposit, where contacts take most of a step (measured with perf on
-    the Fig. 3 coagulated deposit: GranularModel 39 % of the loop). Under dem: ``granular hertz/material E e nu
+    at less pair time in a deposit, where contacts take most of a step (docs/studies/speed.md). Under dem: ``granular hertz/material E e nu
     tangential mindlin NULL 1.0 mu damping tsuji`` (the restitution coefficient e). The cathode (y = 0, with
     effect electrode) is a ``fix wall/gran granular`` of the same material.
     """
