@@ -6,6 +6,7 @@ warnings as errors and nitpicky references; no page fetches anything from the ne
 
 from __future__ import annotations
 
+import logging
 import sys
 from pathlib import Path
 
@@ -13,6 +14,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "workflow"))
 
 import epd  # noqa: E402
+
+# MDAnalysis logs, at import, that the optional netCDF4 (AMBER files) is missing: nothing the site uses
+logging.getLogger("MDAnalysis.coordinates.AMBER").setLevel(logging.ERROR)
 
 project = "epd"
 author = "the epd developers"
