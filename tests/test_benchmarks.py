@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -261,3 +262,35 @@ def test_the_study_pages_table_is_the_committed_record():
     earlier = page[page.index("### The rows whose runs are not kept"):].split("\n\n")[2]
     recorded = {tuple(c.strip() for c in ln.split("|")[1:4]) for ln in rows}
     assert not recorded & {tuple(c.strip() for c in ln.split("|")[1:4]) for ln in earlier.splitlines()[2:]}
+
+
+def _cells(line: str) -> list[str]:
+    return [c.strip() for c in line.split("|")[1:-1]]
+
+
+def test_the_presets_study_quotes_the_accuracy_studys_rows():
+    """docs/studies/presets.md sums up each preset's stable and flocculated rows of the full study: its runs,
+    packing and psi6 differences, spreads and paired t are those of the rows on docs/studies/accuracy.md (the
+    recorded table, checked against the record above, or the table of earlier rows)."""
+    page = (BENCH.parent / "docs" / "studies" / "accuracy.md").read_text()
+    earlier = page[page.index("### The rows whose runs are not kept"):].split("\n\n")[2].splitlines()[2:]
+    rows = {tuple(_cells(ln)[:3]): _cells(ln) for ln in STUDY_TABLE.read_text().splitlines()[2:] + earlier}
+    setting = {"balanced": "preset balanced", "fast": "preset fast",
+               "balanced before (until the 8-seed rows)": "balanced before (dt_safety 1.4, well 0.1/kappa)"}
+    presets = (BENCH.parent / "docs" / "studies" / "presets.md").read_text()
+    table = presets[presets.index("| preset | dt_safety |"):].split("\n\n")[0].splitlines()[2:]
+    quoted = {_cells(ln)[0]: _cells(ln)[6] for ln in table if _cells(ln)[0] in setting}
+    assert set(quoted) == set(setting)
+
+    def number(text):  # "+0.2" -> "0.2", "-1.6" -> "-1.6": the presets page drops the plus sign
+        return text.removeprefix("+")
+
+    for name, label in setting.items():
+        st, fl = rows[("stable", "preset", label)], rows[("flocculated", "preset", label)]
+        runs = sum(int(r[3].split("/")[0]) for r in (st, fl)), sum(int(r[3].split("/")[1].split()[0]) for r in (st, fl))
+        expect = [f"{runs[0]}/{runs[1]}"]
+        for col, what in ((5, "packing"), (6, "psi6")):
+            (ms, ss, ts), (mf, sf, tf) = (re.fullmatch(r"(\S+) \((\S+); (\S+)\)", r[col]).groups() for r in (st, fl))
+            expect.append(f"{what} {ms}, {mf} ({number(ss).lstrip('-')}, {number(sf).lstrip('-')}; "
+                          f"t {number(ts)}, {number(tf)})")
+        assert quoted[name] == "; ".join(expect), f"{name}: page {quoted[name]!r}, study rows {'; '.join(expect)!r}"
