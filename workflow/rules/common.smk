@@ -7,7 +7,8 @@ from snakemake.utils import validate
 
 import epd
 from epd.campaign import load_campaign
-from epd.errors import InputError
+from epd.campaign.refine import refine_campaign
+from epd.errors import InputError, UserError
 from epd.lammps_runtime import venv_lib_dir
 
 
@@ -54,12 +55,30 @@ def scene_arg(scene):
 
 
 def scene_inputs(wc):
-    """The scene file of a single scene as an input (a change reruns it); shipped scenes: their YAML."""
+    """The scene file of a single scene and the files it reads (a zeta CSV) as inputs: a change of either reruns
+    it; shipped scenes: their YAML."""
     path = config.get("scene_files", {}).get(wc.scene)
-    if path is not None:
-        return [path]
-    shipped = os.path.join(os.path.dirname(epd.__file__), "scenes", f"{wc.scene}.yaml")
-    return [shipped] if os.path.exists(shipped) else []
+    if path is None:
+        shipped = os.path.join(os.path.dirname(epd.__file__), "scenes", f"{wc.scene}.yaml")
+        return [shipped] if os.path.exists(shipped) else []
+    return [path, *_files_read_by(path)]
+
+
+def _files_read_by(scene_path):
+    """The files a scene file names (epd.content.input_files), relative ones beside it; none if it is unreadable
+    (the run's job refuses it, naming the key)."""
+    import yaml
+
+    from epd.content import input_files
+
+    try:
+        with open(scene_path) as fh:
+            raw = yaml.safe_load(fh)
+    except (OSError, yaml.YAMLError):
+        return []
+    base = os.path.dirname(os.path.abspath(scene_path))
+    files = input_files(raw) if isinstance(raw, dict) else {}
+    return [p if os.path.isabs(p) else os.path.join(base, p) for p in map(str, files.values())]
 
 
 def _job(stage, campaign=None):
@@ -94,7 +113,9 @@ def _load_campaigns():
     for name, spec in config.get("campaigns", {}).items():
         try:
             out[name] = load_campaign(name, spec, workdir=os.getcwd(), also=(workflow.basedir,))
-        except InputError as exc:
+            if "refine" in spec:  # the points decided runs add (repeat the invocation for the next level)
+                out[name] = refine_campaign(out[name], root=os.getcwd()).campaign
+        except (InputError, UserError) as exc:
             raise WorkflowError(f"config: {exc}") from None
     return out
 

@@ -1,7 +1,8 @@
 """The campaign's aggregate table (one row per run) and the per-point summary of its replicas.
 
 Row columns: ``point``, ``label`` (campaigns of explicit ``points:`` only), the axis keys, ``seed``, ``mpi_ranks``, ``state`` (final frame, docs/analysis.md),
-``t_c_s`` (empty when not reached), ``packing_density``, ``psi6`` and ``deposit_count`` (final
+``t_c_s``, ``t_c_source`` and ``t_c_class`` (simulated where the run coagulated, else predicted from the
+chemistry: epd.campaign.tc; ``t_c_s`` empty beyond the prediction's horizon), ``packing_density``, ``psi6`` and ``deposit_count`` (final
 frame; empty when there is no deposit band), ``simulated_time_s``, ``wall_time_s`` (run.json) and
 ``run`` (the run folder).
 
@@ -19,6 +20,7 @@ import shutil
 from collections import Counter
 from pathlib import Path
 
+from ..content import input_difference, input_files
 from ..contract import RUN_JSON
 from ..errors import InputError, UserError, short
 from ..provenance import git_state
@@ -28,7 +30,7 @@ STATES = ("stable", "flocculated", "coagulated")
 TC_CLASSES = ((10.0, "t_c < 10 s"), (30.0, "t_c < 30 s"), (math.inf, "t_c > 30 s"))
 #: the 4th t_c class: runs where t_c was not reached
 TC_NOT_REACHED = "t_c not reached"
-FIXED = ["seed", "mpi_ranks", "state", "t_c_s", "packing_density", "psi6", "deposit_count",
+FIXED = ["seed", "mpi_ranks", "state", "t_c_s", "t_c_source", "t_c_class", "packing_density", "psi6", "deposit_count",
          "simulated_time_s", "wall_time_s", "run"]
 
 
@@ -113,13 +115,43 @@ def first_scene_difference(recorded, now, ignore=()) -> str | None:
     return f"{key} was {short(old)}, resolves to {short(new)} now{more}"
 
 
+def deck_difference(run: dict, scene) -> str | None:
+    """Why the deck a run ran (its run.json, or a kept summary's ``run``) is not the deck ``scene`` (a
+    :class:`epd.scene.Scene`) builds now, or None. A run that records ``deck_sha256`` is compared by it (the
+    deck's text and tables without comments: time step, steps, table values, every numerics value the deck
+    states); an older one by what it records of its deck, the time step ``dt_s`` and the steps ``n_steps``
+    (:func:`epd.deck.time_step_plan`, no tables built). A deck that is refused now is a difference too.
+    """
+    from ..deck import build_deck, time_step_plan
+
+    old_dt, old_n = run.get("dt_s"), run.get("n_steps")
+    try:
+        if run.get("deck_sha256"):
+            deck = build_deck(scene)
+            dt_s, n_steps, sha = float(deck.dt_s), int(deck.n_steps), deck.sha256
+        else:
+            (dt_s, n_steps), sha = time_step_plan(scene), None
+    except (UserError, ValueError, OSError) as exc:  # InputError is a ValueError
+        return f"its deck is refused now ({' '.join(str(exc).split())[:200]})"
+    if old_dt is not None and not math.isclose(float(old_dt), dt_s, rel_tol=1e-9):
+        return f"dt_s was {float(old_dt):.6g} s ({old_n} steps), the deck built now has {dt_s:.6g} s ({n_steps} steps)"
+    if old_n is not None and int(old_n) != n_steps:
+        return f"n_steps was {old_n}, the deck built now has {n_steps}"
+    if sha is not None and sha != run["deck_sha256"]:
+        return (f"its deck (in.lammps and its tables, comments aside) differs from the one built now "
+                f"(deck_sha256 {run['deck_sha256'][:12]}, now {sha[:12]})")
+    return None
+
+
 def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
     """Refuse (UserError) a run whose physics is not what its point scene asks for now.
 
     A point's id hashes its scene as written, and a preset is written by name; so when a preset's
     values (or a schema default) change, the point keeps its id and its old run would silently stand
     for the new setting. The scene the run resolved (``run.json`` ``scene``) is compared with what the
-    installed epd resolves the point scene to now; the message names the first differing key.
+    installed epd resolves the point scene to now; the message names the first differing key. Then the
+    files the run read (``inputs``: their sha256, :func:`epd.content.input_difference`) and the deck it ran
+    (:func:`deck_difference`) are compared with what the point scene reads and builds now.
     """
     import yaml
 
@@ -128,8 +160,10 @@ def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
     recorded = run.get("scene")
     if recorded is None or not scene_path.is_file():
         return  # nothing to compare against (a run folder made outside a campaign)
-    now = scene_from_dict(yaml.safe_load(scene_path.read_text()), base_dir=scene_path.parent).to_dict()
-    diff = scene_differences(recorded, now)
+    scene_now = scene_from_dict(yaml.safe_load(scene_path.read_text()), base_dir=scene_path.parent)
+    now = scene_now.to_dict()
+    files = input_files(now)  # compared by content below, not by path
+    diff = [d for d in scene_differences(recorded, now) if d[0] not in files]
     if diff:
         key, old, new = diff[0]
         more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
@@ -139,6 +173,10 @@ def check_run_is_current(folder: Path, run: dict, scene_path: Path) -> None:
         raise UserError(f"run {folder} was made with {key} = {short(old)}, but its scene {scene_path} now resolves "
                         f"it to {short(new)}{more} ({why} since the run); its outcomes belong to the old value: "
                         f"rerun it (delete the run folder, or snakemake --forcerun campaign_scene)")
+    why = input_difference(run.get("inputs"), now) or deck_difference(run, scene_now)
+    if why:
+        raise UserError(f"run {folder} no longer stands for its scene {scene_path}: {why}; its outcomes belong to "
+                        f"what it ran: rerun it (delete the run folder, or snakemake --forcerun campaign_scene)")
 
 
 def tc_class(t_c_s) -> str:
@@ -148,7 +186,7 @@ def tc_class(t_c_s) -> str:
     for hi, label in TC_CLASSES:
         if t_c_s < hi:
             return label
-    return TC_CLASSES[-1][1]  # pragma: no cover
+    return TC_CLASSES[-1][1]  # +inf: a prediction beyond its horizon
 
 
 def _num(v):
@@ -157,8 +195,11 @@ def _num(v):
 
 def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
     """One row per run of the manifest (epd.campaign.spec.Campaign.manifest), from run.json and analysis.json."""
+    from .tc import tc_columns
+
     root = Path(root)
     out = []
+    predicted: dict = {}
     for p in manifest["points"]:
         for seed in p.get("seeds", manifest["seeds"]):
             key = f"seed{seed}_np{p['tasks']}"
@@ -170,7 +211,9 @@ def rows(manifest: dict, root: str | Path = ".") -> list[dict]:
             label = {"label": p["label"]} if "label" in p else {}
             row = {"point": p["id"], **label, **{k: p["axes"].get(k) for k in manifest["axes"]}, "seed": seed,
                    "mpi_ranks": run.get("mpi_ranks"), "state": final.get("state_resolved", final.get("state")),
-                   "t_c_s": _num(ana.get("t_c_s")), "packing_density": _num(final.get("packing_density")),
+                   **tc_columns(run, _num(ana.get("t_c_s")), predicted, p["id"],
+                                root / "results" / "campaigns" / manifest["campaign"] / "predicted_tc"),
+                   "packing_density": _num(final.get("packing_density")),
                    "psi6": _num(final.get("psi6")), "deposit_count": final.get("deposit_count"),
                    "simulated_time_s": run.get("simulated_time_s"), "wall_time_s": run.get("wall_time_s"),
                    "run": str(folder.relative_to(root))}
@@ -202,7 +245,7 @@ def read_table(path: str | Path, axes: list[str] | None = None) -> list[dict]:
             for k, v in r.items():
                 if v == "":
                     row[k] = None
-                elif k in ("point", "label", "state", "run"):
+                elif k in ("point", "label", "state", "run", "t_c_source", "t_c_class"):
                     row[k] = v
                 elif k in ("seed", "mpi_ranks", "deposit_count"):
                     row[k] = int(v)
@@ -215,11 +258,20 @@ def read_table(path: str | Path, axes: list[str] | None = None) -> list[dict]:
     return out
 
 
+def _tc_or_inf(row: dict):
+    """A row's t_c; +inf for a prediction beyond its horizon (epd.campaign.tc), None where none is known."""
+    if row.get("t_c_s") is not None:
+        return row["t_c_s"]
+    return math.inf if row.get("t_c_source") == "predicted" else None
+
+
 def summarise(rows_: list[dict], axes: list[str]) -> list[dict]:
     """Per point: axis values, the majority state, its share, the median t_c of the replicas that reached it.
 
     ``state_agreement`` = replicas in the majority state / replicas; ``t_c_s`` is None when fewer
-    than half the replicas reached t_c (the point's class is then "not reached").
+    than half the replicas reached t_c (the point's class is then "not reached"). Rows with a predicted t_c
+    (``t_c_source``, epd.campaign.tc) always have one: beyond the prediction's horizon it counts as +inf (class
+    ``t_c > 30 s``, ``t_c_s`` None).
     """
     by_point: dict[str, list[dict]] = {}
     for r in rows_:
@@ -230,11 +282,12 @@ def summarise(rows_: list[dict], axes: list[str]) -> list[dict]:
         # ties go to the more aggregated state (coagulated > flocculated > stable): the cautious reading
         order = {s: i for i, s in enumerate(STATES)}
         state = max(states, key=lambda s: (states[s], order.get(s, -1)))
-        tcs = sorted(r["t_c_s"] for r in rs if r["t_c_s"] is not None)
+        tcs = sorted(t for r in rs if (t := _tc_or_inf(r)) is not None)
         tc = None
         if 2 * len(tcs) >= len(rs) and tcs:
             m = len(tcs) // 2
             tc = tcs[m] if len(tcs) % 2 else 0.5 * (tcs[m - 1] + tcs[m])
         out.append({"point": pid, **{k: rs[0][k] for k in axes}, "replicas": len(rs), "state": state,
-                    "state_agreement": states[state] / len(rs), "t_c_s": tc, "t_c_class": tc_class(tc)})
+                    "state_agreement": states[state] / len(rs),
+                    "t_c_s": tc if tc is None or math.isfinite(tc) else None, "t_c_class": tc_class(tc)})
     return out
