@@ -119,8 +119,10 @@ def _on_source_read(app, docname, source):
 def _skip_foreign_member(app, what, name, obj, skip, options):
     """Document epd's own objects only: a name bound to scipy's or MDAnalysis' object (an import, or a class
     attribute such as ``check_slice_indices = ProtoReader.check_slice_indices``) is theirs to document."""
-    module = getattr(obj, "__module__", None)
-    if isinstance(module, str) and (callable(obj) or isinstance(obj, type)) and not module.startswith("epd"):
+    import inspect
+
+    module = getattr(obj, "__module__", None)  # a type alias of epd (typing's objects) is epd's to document
+    if isinstance(module, str) and (inspect.isroutine(obj) or inspect.isclass(obj)) and not module.startswith("epd"):
         return True
     return None
 

@@ -118,7 +118,7 @@ class _StopFlag:
 def stop_on_signal(what: str):
     """Set-up (deck build, writing the run folder): SIGINT/SIGTERM raise :class:`RunInterrupted` at once, so
     that the caller records the interruption and names the command that recovers (without a handler SIGTERM
-    would end the process without a word). The chunk loop has its own handler (:class:`_StopFlag`)."""
+    would end the process without a word). The chunk loop has its own handler (``_StopFlag``)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
