@@ -86,3 +86,34 @@ def test_result_does_not_depend_on_the_initial_margin(margin):
     ref = power_diagram(p, r, [0, 0], L, [True, False], margin=L.max())
     pd = power_diagram(p, r, [0, 0], L, [True, False], margin=margin)
     np.testing.assert_allclose(pd.measure, ref.measure, rtol=1e-9)
+
+
+def test_tiled_triangulation_gives_the_cells_of_one_triangulation():
+    """A dense deposit (mixed radii) under a dilute suspension and an empty box top, in 40 tiles: the same cells
+    (measures to 1e-9 relative), the same neighbour pairs with non-zero walls and the same wall sizes as one
+    triangulation of every point."""
+    rng = np.random.default_rng(3)
+    nx, ny = 40, 30
+    r_, c_ = np.divmod(np.arange(nx * ny), nx)
+    dep = np.column_stack([(c_ + 0.5 * (r_ % 2) + 0.25) * 2.1, 1.0 + r_ * 2.1 * np.sqrt(3) / 2])
+    dep += rng.normal(0, 0.03, dep.shape)
+    lx = nx * 2.1
+    top = dep[:, 1].max()
+    susp = np.column_stack([rng.uniform(0, lx, 300), rng.uniform(top + 3, top + 60, 300)])
+    p = np.vstack([dep, susp])
+    r = np.where(rng.random(p.shape[0]) < 0.2, 0.8, 1.0)
+    L = np.array([lx, top + 120.0])  # the empty top: cells reaching the fixed wall far above
+    one = power_diagram(p, r, [0, 0], L, [True, False], tile_points=0)
+    tiled = power_diagram(p, r, [0, 0], L, [True, False], tile_points=40)
+    ok = np.isfinite(one.measure)
+    assert ok.all() and np.array_equal(ok, np.isfinite(tiled.measure))
+    np.testing.assert_allclose(tiled.measure, one.measure, rtol=1e-9)
+
+    def walls(pd):
+        k = pd.weights > 1e-9
+        return {(int(i), int(j), *np.round(v, 6)): w for i, j, v, w in zip(pd.i[k], pd.j[k], pd.vectors[k],
+                                                                          pd.weights[k])}
+
+    a, b = walls(one), walls(tiled)
+    assert set(a) == set(b)
+    assert max(abs(a[key] - b[key]) for key in a) < 1e-9

@@ -54,8 +54,14 @@ def _close(got, want, where):
     assert got == want, where
 
 
+@pytest.mark.parametrize("tiles", [None, 60], ids=["default", "tiles-of-60"])
 @pytest.mark.parametrize("case", sorted(REFERENCE))
-def test_analysis_gives_the_reference_numbers(case, dumps):
+def test_analysis_gives_the_reference_numbers(case, tiles, dumps, monkeypatch):
+    """``tiles``: the Laguerre triangulation also in tiles of 60 points (the dumps here are below the default)."""
+    if tiles is not None:
+        from epd.analysis import laguerre
+
+        monkeypatch.setattr(laguerre, "TILE_POINTS", tiles)
     got = json.loads(json.dumps(R.outputs(dumps[case])))
     want = REFERENCE[case]
     for exact in ("bonds", "particles"):

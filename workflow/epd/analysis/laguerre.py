@@ -22,6 +22,10 @@ Points whose cell is empty (possible only for strongly overlapping particles of 
 get measure 0 and no neighbours. Positions should be given in units of the particle size
 (the frame-level helper in :mod:`epd.analysis.neighbors` scales them) for Qhull's tolerances.
 The exactness check makes the result independent of the image margin (tested).
+
+Speed: Qhull's cost per point grows several-fold between 1e3 and 1e5 points, so large 2D sets are
+triangulated in tiles of about ``TILE_POINTS`` originals with a halo, checked by the same exact
+criterion (a tile's cells are the full triangulation's; tested against one triangulation).
 """
 
 from __future__ import annotations
@@ -32,6 +36,8 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 ORIGINAL, PERIODIC_IMAGE, MIRROR_IMAGE = 0, 1, 2
+#: points per tile of the triangulation (Qhull's cost per point grows several-fold from 1e3 to 1e5 points)
+TILE_POINTS = 1500
 
 
 @dataclass
@@ -193,56 +199,170 @@ def _walls_3d(pts, simp, cen):
     return a, b, area, wall_pt
 
 
-def _diagram(points, radii, lo, hi, periodic, margin, mirror_margin):
+def _cells(pts, rad, kind, orig, n, sub, own):
+    """Walls of the owned originals ``own`` from the regular triangulation of the points ``sub``.
+
+    Returns the measure contributions (owner, value), the directed pairs from owned points (point
+    indices into ``pts``), their wall sizes, the owned originals on the outer boundary of this
+    triangulation (open cells) and the power centres and powers of the owned cells' vertices.
+    """
+    d = pts.shape[1]
+    p = pts[sub]
+    simp, cen, boundary = _regular_triangulation(p, rad[sub])
+    walls = _walls_2d if d == 2 else _walls_3d
+    a, b, w, wall_pt = walls(p, simp, cen)
+    u = p[b] - p[a]
+    dist = np.linalg.norm(u, axis=1)
+    u /= dist[:, None]
+    ha = np.einsum("ij,ij->i", wall_pt - p[a], u)  # signed height of a below the wall
+    hb = np.einsum("ij,ij->i", p[b] - wall_pt, u)
+    own_l = own[sub]
+    sel_a, sel_b = own_l[a], own_l[b]
+    a_g, b_g = sub[a], sub[b]
+    owner = np.concatenate([a_g[sel_a], b_g[sel_b]])
+    value = np.concatenate([w[sel_a] * ha[sel_a] / d, w[sel_b] * hb[sel_b] / d])
+    ii = np.concatenate([a_g[sel_a], b_g[sel_b]])
+    jj = np.concatenate([b_g[sel_a], a_g[sel_b]])
+    ww = np.concatenate([w[sel_a], w[sel_b]])
+    open_own = sub[boundary & own_l]
+    has_own = own_l[simp].any(axis=1)
+    c = cen[has_own]
+    g = sub[simp[has_own, 0]]
+    pw = np.sum((c - pts[g]) ** 2, axis=1) - rad[g] ** 2
+    return owner, value, ii, jj, ww, open_own, c, pw
+
+
+def _cuts(tree, cand_pts, cand_rad, c, pw, amax, exclude=None):
+    """Indices (into the tree's points) of the points with a smaller power distance to a vertex
+    ``c`` than its generators (``pw``); ``exclude`` (bool over the tree's points) are skipped."""
+    if not c.shape[0]:
+        return np.zeros(0, dtype=int)
+    reach = np.sqrt(np.maximum(pw, 0.0) + amax**2)
+    lists = tree.query_ball_point(c, reach)
+    cnt = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
+    if not cnt.any():
+        return np.zeros(0, dtype=int)
+    v = np.repeat(np.arange(c.shape[0]), cnt)
+    q = np.concatenate([np.asarray(x, dtype=int) for x in lists])
+    if exclude is not None:
+        keep = ~exclude[q]
+        v, q = v[keep], q[keep]
+    cut = np.sum((cand_pts[q] - c[v]) ** 2, axis=1) - cand_rad[q] ** 2 < pw[v] - 1e-12 * np.abs(pw[v])
+    return q[cut]
+
+
+def _outside(c, r, lo, hi):
+    """Vertices whose ball (c, r) is not inside the box [lo, hi] (per direction)."""
+    return np.any((c - r[:, None] <= lo) | (c + r[:, None] >= hi), axis=1)
+
+
+def _tiles(x, idx, size):
+    """Split the points ``idx`` (rows of ``x``) at medians along their longest extent into groups of <= size."""
+    if idx.size <= size:
+        return [idx]
+    p = x[idx]
+    k = int(np.argmax(p.max(axis=0) - p.min(axis=0)))
+    half = idx.size // 2
+    part = np.argpartition(p[:, k], half)
+    return _tiles(x, idx[part[:half]], size) + _tiles(x, idx[part[half:]], size)
+
+
+def _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points=None):
     n, d = points.shape
     all_pts, all_rad, all_orig, all_kind, kept = _images(points, radii, lo, hi, periodic, margin, mirror_margin)
     pts, rad, orig, kind = all_pts[kept], all_rad[kept], all_orig[kept], all_kind[kept]
-    simp, cen, boundary = _regular_triangulation(pts, rad)
-    walls = _walls_2d if d == 2 else _walls_3d
-    a, b, w, wall_pt = walls(pts, simp, cen)
-    u = pts[b] - pts[a]
-    dist = np.linalg.norm(u, axis=1)
-    u /= dist[:, None]
-    ha = np.einsum("ij,ij->i", wall_pt - pts[a], u)  # signed height of a below the wall
-    hb = np.einsum("ij,ij->i", pts[b] - wall_pt, u)
+    m = pts.shape[0]
+    amax = float(all_rad.max())
     measure = np.zeros(n)
-    sel_a = kind[a] == ORIGINAL
-    sel_b = kind[b] == ORIGINAL
-    np.add.at(measure, a[sel_a], w[sel_a] * ha[sel_a] / d)
-    np.add.at(measure, b[sel_b], w[sel_b] * hb[sel_b] / d)
-    open_cell = boundary[:n]
+    open_cell = np.zeros(n, dtype=bool)
+    parts, verts = [], []
+    if tile_points is None or m <= tile_points or d == 3:  # 3D: the halo of a tile costs more than it saves
+        groups = [(np.arange(m), np.arange(n))]
+    else:
+        groups = [(None, t) for t in _tiles(pts, np.arange(n), int(tile_points))]
+    tree = None
+    for sub, own_idx in groups:
+        own = np.zeros(m, dtype=bool)
+        own[own_idx] = True
+        if sub is None:
+            # a tile: its originals and every kept point in the box of their reaches, widened until no
+            # point left out cuts an owned cell (then the cells are those of all kept points)
+            if tree is None:
+                tree = cKDTree(pts)
+                # how far a point's cell may reach: a few of its nearest-neighbour distances
+                dk, _ = tree.query(pts[:n], k=min(2 * d + 2, m))
+                down = np.repeat(2.5 * dk[:, -1:] + 2.0 * amax, d, axis=1)
+                up = down.copy()
+                for k in np.nonzero(~periodic)[0]:
+                    # a cell that reaches a fixed wall needs the mirror images across it
+                    x = points[:, k]
+                    m_lo, m_hi = x < x.min() + mirror_margin, x > x.max() - mirror_margin
+                    down[m_lo, k] = np.maximum(down[m_lo, k], 2.0 * (x[m_lo] - lo[k]) + 2.0 * amax)
+                    up[m_hi, k] = np.maximum(up[m_hi, k], 2.0 * (hi[k] - x[m_hi]) + 2.0 * amax)
+            q = pts[own_idx]
+            t_lo = (q - down[own_idx]).min(axis=0)
+            t_hi = (q + up[own_idx]).max(axis=0)
+            halo = 0.0
+            inside = np.zeros(m, dtype=bool)
+            while True:
+                h_lo, h_hi = t_lo - halo, t_hi + halo
+                cand = np.asarray(tree.query_ball_point(0.5 * (h_lo + h_hi), 0.5 * float(np.max(h_hi - h_lo)), p=np.inf),
+                                  dtype=int)
+                cand = cand[np.all((pts[cand] > h_lo) & (pts[cand] < h_hi), axis=1)]
+                inside[:] = False
+                inside[cand] = True
+                sub = np.sort(cand)
+                out = _cells(pts, rad, kind, orig, n, sub, own)
+                c, pw = out[6], out[7]
+                r = np.sqrt(np.maximum(pw, 0.0) + amax**2)
+                near = _outside(c, r, h_lo, h_hi)
+                everything = sub.size == m
+                if everything or (out[5].size == 0 and not _cuts(tree, pts, rad, c[near], pw[near], amax,
+                                                                   exclude=inside).size):
+                    break
+                halo = max(2.0 * halo, 0.25 * float(np.max(t_hi - t_lo)))
+        else:
+            out = _cells(pts, rad, kind, orig, n, sub, own)
+        owner, value, ii, jj, ww, open_own, c, pw = out
+        np.add.at(measure, orig[owner], value)
+        open_cell[orig[open_own]] = True
+        parts.append((ii, jj, ww))
+        verts.append((c, pw))
+    ii = np.concatenate([x[0] for x in parts])
+    jj_pt = np.concatenate([x[1] for x in parts])
+    ww = np.concatenate([x[2] for x in parts])
     measure[open_cell] = np.nan
-    # directed neighbour pairs from each original endpoint
-    ii = np.concatenate([a[sel_a], b[sel_b]])
-    jj_pt = np.concatenate([b[sel_a], a[sel_b]])
     vec = pts[jj_pt] - pts[ii]
-    ww = np.concatenate([w[sel_a], w[sel_b]])
     mirror = kind[jj_pt] == MIRROR_IMAGE
-    diag = PowerDiagram(measure, ii, orig[jj_pt], vec, ww, mirror, margin)
+    diag = PowerDiagram(measure, orig[ii], orig[jj_pt], vec, ww, mirror, margin)
     # exactness: no left-out image may have a smaller power distance to a vertex of an original's
-    # cell than the vertex's own generators (pow = |c - p|^2 - a^2, the same for all of them)
-    own = (kind[simp] == ORIGINAL).any(axis=1)
-    c = cen[own]
-    g = simp[own, 0]
-    pw = np.sum((c - pts[g]) ** 2, axis=1) - rad[g] ** 2
-    missing = all_pts[~kept]
+    # cell than the vertex's own generators (pow = |c - p|^2 - a^2, the same for all of them).
+    # Left-out images lie outside the zone of the kept ones in at least one direction: only the
+    # vertices whose reach leaves that zone are looked up.
+    c = np.concatenate([x[0] for x in verts])
+    pw = np.concatenate([x[1] for x in verts])
+    missing = ~kept
     bad_kinds = set()  # kinds of left-out images that would cut a cell
-    if missing.shape[0] and c.shape[0]:
-        amax = float(all_rad.max())
-        tree = cKDTree(missing)
-        reach = np.sqrt(np.maximum(pw, 0.0) + amax**2)
-        hits = tree.query_ball_point(c, reach, return_length=True)
-        if np.any(hits):
-            cand = np.nonzero(hits)[0]
-            lists = tree.query_ball_point(c[cand], reach[cand])
-            v = np.repeat(cand, [len(x) for x in lists])
-            q = np.concatenate([np.asarray(x, dtype=int) for x in lists])
-            cut = np.sum((missing[q] - c[v]) ** 2, axis=1) - all_rad[~kept][q] ** 2 < pw[v] - 1e-12 * np.abs(pw[v])
-            bad_kinds = set(np.unique(all_kind[~kept][q[cut]]).tolist())
+    if missing.any() and c.shape[0]:
+        z_lo, z_hi = np.empty(d), np.empty(d)
+        for k in range(d):
+            if periodic[k]:
+                mk = min(margin, hi[k] - lo[k])
+                z_lo[k], z_hi[k] = lo[k] - mk, hi[k] + mk
+            else:
+                z_lo[k] = 2.0 * lo[k] - points[:, k].min() - mirror_margin
+                z_hi[k] = 2.0 * hi[k] - points[:, k].max() + mirror_margin
+        r = np.sqrt(np.maximum(pw, 0.0) + amax**2)
+        near = _outside(c, r, z_lo, z_hi)
+        if near.any():
+            mp = all_pts[missing]
+            q = _cuts(cKDTree(mp), mp, all_rad[missing], c[near], pw[near], amax)
+            bad_kinds = set(np.unique(all_kind[missing][q]).tolist())
     return diag, bad_kinds, open_cell
 
 
-def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_rounds=3) -> PowerDiagram:
+def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_rounds=3,
+                  tile_points: int | None = None) -> PowerDiagram:
     """Laguerre tessellation of ``points`` (n, d), d = 2 or 3, in a box with periodic/fixed faces.
 
     ``margin`` is the initial image margin (default: 3 mean spacings + 6 max radii). After each
@@ -251,7 +371,13 @@ def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_roun
     original cell may be open; otherwise the tessellation is rebuilt with all first-order
     images of the offending kind (periodic or mirror; margin = box size). A dilute region or an empty top of the box makes large cells and may
     need a larger margin; the check keeps the result independent of the initial margin.
+
+    ``tile_points`` (2D): above this many points (originals and kept images) the originals are split
+    into tiles of at most that many (median cuts), each triangulated with the kept points within
+    a halo around it; the halo is doubled until no point outside it cuts an owned cell (the same
+    exact check), so the cells are those of the single triangulation (None: one triangulation).
     """
+    tile_points = TILE_POINTS if tile_points is None else (int(tile_points) or None)
     points = np.asarray(points, dtype=float)
     radii = np.asarray(radii, dtype=float)
     lo = np.asarray(box_lo, dtype=float)
@@ -268,11 +394,16 @@ def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_roun
     if margin is None:
         spacing = float(np.prod(L) / n) ** (1.0 / d)
         margin = 3.0 * spacing + 6.0 * amax
+        if tile_points is not None and n > tile_points and d == 2:
+            # a dense deposit under a dilute suspension: the dilute cells reach further than the mean
+            # spacing says, and a rebuild of a large set costs more than a wider margin
+            dk, _ = cKDTree(points).query(points, k=min(2 * d + 1, n))
+            margin = max(margin, 3.0 * float(dk[:, -1].max()) + 2.0 * amax)
     margin = min(float(margin), float(L.max()))
     mirror_margin = margin
     full = float(L.max())
     for _ in range(max_rounds):
-        diag, bad, open_cell = _diagram(points, radii, lo, hi, periodic, margin, mirror_margin)
+        diag, bad, open_cell = _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points)
         if not bad and not open_cell.any():
             return diag
         if margin >= full and mirror_margin >= full:
