@@ -277,7 +277,7 @@ def _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points
     open_cell = np.zeros(n, dtype=bool)
     parts, verts = [], []
     if tile_points is None or m <= tile_points or d == 3:  # 3D: the halo of a tile costs more than it saves
-        groups = [(np.arange(m), np.arange(n))]
+        groups: list[tuple[np.ndarray | None, np.ndarray]] = [(np.arange(m), np.arange(n))]
     else:
         groups = [(None, t) for t in _tiles(pts, np.arange(n), int(tile_points))]
     tree = None
