@@ -123,14 +123,16 @@ def fractal_dimension_nested(pos, mean_radius, max_centres: int = 100) -> float:
     cc = c[core]
     d2 = np.maximum(np.sum(cc**2, 1)[:, None] + np.sum(c**2, 1)[None, :] - 2.0 * cc @ c.T, 0.0)
     radii = np.geomspace(r_lo, r_hi, 10)
-    ln_n, ln_rg = [], []
-    for R in radii:
-        m = d2 <= R * R
-        cnt = m.sum(axis=1)
-        rg = np.sqrt((d2 * m).sum(axis=1) / cnt)
-        ln_n.append(np.log(cnt.mean()))
-        ln_rg.append(np.log(rg.mean()))
-    ln_n, ln_rg = np.asarray(ln_n), np.asarray(ln_rg)
+    # one pass: each distance's shell between consecutive R, then cumulative counts and sums per centre
+    nr, nc = radii.size, cc.shape[0]
+    shell = np.searchsorted(radii * radii, d2, side="left")  # d2 <= R_k^2  <=>  shell <= k
+    flat = (np.arange(nc)[:, None] * (nr + 1) + shell).ravel()
+    cnt = np.cumsum(np.bincount(flat, minlength=nc * (nr + 1)).reshape(nc, nr + 1), axis=1)[:, :nr]
+    s2 = np.cumsum(np.bincount(flat, weights=d2.ravel(), minlength=nc * (nr + 1)).reshape(nc, nr + 1), axis=1)[:, :nr]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rg = np.sqrt(s2 / cnt)
+        ln_n = np.log(cnt.mean(axis=0))
+        ln_rg = np.log(rg.mean(axis=0))
     ok = np.isfinite(ln_n) & np.isfinite(ln_rg)
     if ok.sum() < 4 or np.ptp(ln_rg[ok]) <= 0:
         return float("nan")
