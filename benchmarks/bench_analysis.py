@@ -1,19 +1,29 @@
-"""Benchmark of the dump analysis: particle-frames per second and peak memory, 10 vs 100 frames.
+"""Benchmark of the dump analysis against MDAnalysis's bare read of the same dump, at several sizes.
 
-Writes a synthetic 2D run (a hexagonal deposit growing under a random suspension, N particles,
-with the per-atom state columns d_pH d_zeta_V d_kappa_per_m) and runs the full
-``DepositAnalysis`` (deposit, Laguerre packing, psi6, DLVO bonds, clusters, state, profiles) on
-10 and on 100 frames. Each case runs in a fresh Python process so that its peak resident memory
-(``resource.getrusage``, after the timed run) is its own; the Python-heap peak is measured with
-``tracemalloc`` in a second, untimed run (tracing slows numpy-heavy code several times).
-Flat memory: the 100-frame case must not need (much) more memory than the 10-frame case.
+For each size N (default 1e3, 1e4, 1e5 particles) writes a synthetic 2D run (a hexagonal deposit,
+jittered by 2 % of a radius as a deposit is, growing under a random suspension, with the per-atom state
+columns d_pH d_zeta_V d_kappa_per_m; written by ``epd.analysis.dump.write_dump``, the writer the tests
+use) and, side by side in one fresh Python process per case:
 
-    .venv/bin/python benchmarks/bench_analysis.py [--tiny] [--out DIR] [--particles N]
+- MDAnalysis's bare read: ``for ts in Universe(dump, format="LAMMPSDUMP").trajectory[:frames]``;
+- the full ``DepositAnalysis`` (deposit, Laguerre packing, psi6, DLVO bonds, clusters, state, profiles)
+  of the same frames, its peak resident memory (``resource.getrusage`` after the timed run) and, for
+  N <= 1e4, the Python-heap peak under ``tracemalloc`` in a second, untimed run (tracing slows
+  numpy-heavy code several times).
+
+Each size runs with a few and with more frames (flat memory: the second case must not need much more).
+Printed per case: particle-frames/s of the analysis and of the read, their ratio, seconds per frame and
+that cost over N log N relative to the smallest N (<= 1 means no faster growth than N log N).
+
+    .venv/bin/python benchmarks/bench_analysis.py [--tiny] [--out DIR] [--sizes N ...]
+
+``EPD_WORKFLOW=<checkout>/workflow`` measures another version of epd (e.g. before a change).
 """
 
 from __future__ import annotations
 
 import json
+import math
 import resource
 import subprocess
 import sys
@@ -25,6 +35,8 @@ from pathlib import Path
 import numpy as np
 
 A = 420e-9
+#: frames of the two cases per size (few, many): the memory of many against few
+FRAMES = {1000: (10, 100), 10000: (4, 16), 100000: (2, 6)}
 
 
 def write_run(folder: Path, n: int, frames: int) -> Path:
@@ -38,7 +50,8 @@ def write_run(folder: Path, n: int, frames: int) -> Path:
     for k in range(n_dep):
         r, c = divmod(k, nx)
         rows.append(((c + 0.5 * (r % 2) + 0.25) * 2 * A, A + r * np.sqrt(3) * A))
-    dep = np.array(rows)
+    # an exact lattice is a degenerate (slow) case for Qhull that no deposit is
+    dep = np.array(rows) + rng.normal(0, 0.02 * A, (n_dep, 2))
     top = dep[:, 1].max() + 4 * A
     ly = top + 4.0 * (n - n_dep) * np.pi * A**2 / (0.3 * lx)
     susp0 = np.column_stack([rng.uniform(0, lx, n - n_dep), rng.uniform(top, ly - A, n - n_dep)])
@@ -62,62 +75,95 @@ def write_run(folder: Path, n: int, frames: int) -> Path:
     return path
 
 
-def case(path: str, frames: int) -> dict:
-    """Time one analysis (no tracing), then repeat it under tracemalloc for the Python-heap peak."""
-    import MDAnalysis  # noqa: F401  (imports are not part of the timing)
+def case(path: str, frames: int, trace: bool) -> dict:
+    """Time MDAnalysis's bare read and the analysis of the same frames; then, untimed, the traced heap peak."""
+    import warnings
 
+    import _common  # noqa: F401  (EPD_WORKFLOW)
+    import MDAnalysis as mda
+    import scipy.optimize  # noqa: F401  (imported lazily by the potential: not part of the timing)
+
+    import epd.effects  # noqa: F401
     from epd.analysis import DepositAnalysis, DumpTrajectory
 
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        t0 = time.perf_counter()
+        u = mda.Universe(path, format="LAMMPSDUMP")
+        for _ts in u.trajectory[:frames]:
+            pass
+        read = time.perf_counter() - t0
+    n = u.atoms.n_atoms
+    del u
     t0 = time.perf_counter()
-    tr = DumpTrajectory(path)
-    a = DepositAnalysis(tr).run(stop=frames)
+    a = DepositAnalysis(DumpTrajectory(path)).run(stop=frames)
     wall = time.perf_counter() - t0
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    tracemalloc.start()
-    DepositAnalysis(DumpTrajectory(path)).run(stop=frames)
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    n = tr.n_atoms
-    return {"frames": len(a.frames), "particles": n, "wall_s": wall, "particle_frames_per_s": n * len(a.frames) / wall,
-            "tracemalloc_peak_MB": peak / 2**20, "maxrss_MB": rss,
+    peak = float("nan")
+    if trace:
+        tracemalloc.start()
+        DepositAnalysis(DumpTrajectory(path)).run(stop=frames)
+        peak = tracemalloc.get_traced_memory()[1] / 2**20
+        tracemalloc.stop()
+    k = len(a.frames)
+    return {"particles": n, "frames": k, "analysis_s": wall, "read_s": read,
+            "particle_frames_per_s": n * k / wall, "read_particle_frames_per_s": n * k / read,
+            "ratio_to_read": read / wall, "s_per_frame": wall / k,
+            "tracemalloc_peak_MB": peak, "maxrss_MB": rss,
             "final_state": a.final["state"], "final_packing": a.final["packing_density"]}
 
 
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] == "--case":
-        print(json.dumps(case(argv[1], int(argv[2]))))
+        print(json.dumps(case(argv[1], int(argv[2]), argv[3] == "1")))
         return
     import _common as C
 
     ap = C.parser(__doc__)
-    ap.add_argument("--particles", type=int, default=1000)
+    ap.add_argument("--sizes", type=int, nargs="+", default=sorted(FRAMES), help="particle numbers")
     args = ap.parse_args(argv)
-    n, few, many = (60, 2, 4) if args.tiny else (args.particles, 10, 100)
+    sizes = [60, 200] if args.tiny else args.sizes
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        path = write_run(Path(tmp), n, many)
-        print(f"synthetic run: {n} particles, {many} frames, {path.stat().st_size / 2**20:.1f} MB dump "
-              f"(written in {time.perf_counter() - t0:.1f} s)")
-        rows = []
-        for frames in (few, many):
-            out = subprocess.run([sys.executable, __file__, "--case", str(path), str(frames)], check=True,
-                                 capture_output=True, text=True)
-            rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
-    print(f"{'frames':>7} {'particle-frames/s':>18} {'wall (s)':>9} {'tracemalloc peak (MB)':>22} "
-          f"{'max RSS (MB)':>13}  final state / packing")
+        for n in sizes:
+            few, many = (2, 4) if args.tiny else FRAMES.get(n, (4, 16))
+            folder = Path(tmp) / str(n)
+            folder.mkdir()
+            t0 = time.perf_counter()
+            path = write_run(folder, n, many)
+            print(f"synthetic run: {n} particles, {many} frames, {path.stat().st_size / 2**20:.1f} MB dump "
+                  f"(written in {time.perf_counter() - t0:.1f} s)", flush=True)
+            for frames in (few, many):
+                out = subprocess.run([sys.executable, __file__, "--case", str(path), str(frames),
+                                      "1" if n <= 10000 else "0"], check=True, capture_output=True, text=True)
+                rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+                print(f"  {frames} frames: {rows[-1]['particle_frames_per_s']:.3g} particle-frames/s "
+                      f"(read {rows[-1]['read_particle_frames_per_s']:.3g})", flush=True)
+    base = min(rows, key=lambda r: r["particles"])
+    nlogn0 = base["particles"] * math.log(base["particles"])
     for r in rows:
-        print(f"{r['frames']:7d} {r['particle_frames_per_s']:18.0f} {r['wall_s']:9.2f} "
-              f"{r['tracemalloc_peak_MB']:22.1f} {r['maxrss_MB']:13.1f}  {r['final_state']} / "
-              f"{r['final_packing']}")
-    C.write_csv(args.out, "analysis", rows)
+        r["cost_over_nlogn"] = (r["s_per_frame"] / (r["particles"] * math.log(r["particles"]))) / (
+            base["s_per_frame"] / nlogn0)
+    C.finish(args.out, "analysis", rows,
+             ["particles", "frames", "particle_frames_per_s", "read_particle_frames_per_s", "ratio_to_read",
+              "s_per_frame", "cost_over_nlogn", "tracemalloc_peak_MB", "maxrss_MB", "final_state"],
+             "DepositAnalysis against MDAnalysis's bare read of the same dump (side by side per case)")
+    for n in sizes:
+        few, many = [r for r in rows if r["particles"] == n][:2]
+        heap = (f"tracemalloc peak x{many['tracemalloc_peak_MB'] / few['tracemalloc_peak_MB']:.2f}, "
+                if math.isfinite(few["tracemalloc_peak_MB"]) else "")
+        print(f"memory at N = {n}, {many['frames']} vs {few['frames']} frames: {heap}"
+              f"max RSS x{many['maxrss_MB'] / few['maxrss_MB']:.2f} (flat = about 1)")
     fig, ax, fpath = C.figure(args.out, "analysis")
-    ax.bar([str(r["frames"]) for r in rows], [r["tracemalloc_peak_MB"] for r in rows])
-    ax.set(xlabel="frames analysed", ylabel="Python heap peak (MB)", title=f"analysis memory, {n} particles")
+    for key, label in (("particle_frames_per_s", "DepositAnalysis"), ("read_particle_frames_per_s",
+                                                                       "MDAnalysis read")):
+        big = [r for r in rows if r["frames"] == max(x["frames"] for x in rows if x["particles"] == r["particles"])]
+        ax.plot([r["particles"] for r in big], [r[key] for r in big], "o-", label=label)
+    ax.set(xscale="log", yscale="log", xlabel="particles", ylabel="particle-frames / s",
+           title="analysis against the bare read of the same dump")
+    ax.legend()
     C.save(fig, fpath)
-    ratio = rows[1]["tracemalloc_peak_MB"] / rows[0]["tracemalloc_peak_MB"]
-    print(f"memory {many} vs {few} frames: tracemalloc peak x{ratio:.2f}, "
-          f"max RSS x{rows[1]['maxrss_MB'] / rows[0]['maxrss_MB']:.2f} (flat = about 1)")
 
 
 if __name__ == "__main__":

@@ -196,7 +196,11 @@ class BondClassifier:
             hi_a = np.maximum(ai[idx], aj[idx])
             keys = np.column_stack([np.round(np.log(lo_a) / lr), np.round(np.log(hi_a) / lr), np.round(p1 / q),
                                     np.round(p2 / q), np.round(np.log(kij[idx]) / lr)])
-            uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+            # distinct rows through a byte view (np.unique over axis 0 sorts row by row, many times slower)
+            keys = np.ascontiguousarray(keys + 0.0)  # -0.0 -> 0.0: equal rows, equal bytes
+            _, first, inv = np.unique(keys.view(np.dtype((np.void, keys.itemsize * keys.shape[1]))).ravel(),
+                                      return_index=True, return_inverse=True)
+            uniq = keys[first]
             inv = np.asarray(inv).ravel()
             barrier_h = np.empty(uniq.shape[0])
             floc_well = np.zeros(uniq.shape[0], dtype=bool)

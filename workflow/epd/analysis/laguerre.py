@@ -355,9 +355,15 @@ def _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points
         r = np.sqrt(np.maximum(pw, 0.0) + amax**2)
         near = _outside(c, r, z_lo, z_hi)
         if near.any():
-            mp = all_pts[missing]
-            q = _cuts(cKDTree(mp), mp, all_rad[missing], c[near], pw[near], amax)
-            bad_kinds = set(np.unique(all_kind[missing][q]).tolist())
+            # only the left-out images within reach of a looked-up vertex can cut
+            b_lo = (c[near] - r[near, None]).min(axis=0)
+            b_hi = (c[near] + r[near, None]).max(axis=0)
+            idx = np.nonzero(missing)[0]
+            idx = idx[np.all((all_pts[idx] >= b_lo) & (all_pts[idx] <= b_hi), axis=1)]
+            if idx.size:
+                mp = all_pts[idx]
+                q = _cuts(cKDTree(mp), mp, all_rad[idx], c[near], pw[near], amax)
+                bad_kinds = set(np.unique(all_kind[idx][q]).tolist())
     return diag, bad_kinds, open_cell
 
 
