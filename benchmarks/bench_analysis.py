@@ -12,8 +12,10 @@ use) and, side by side in one fresh Python process per case:
   numpy-heavy code several times).
 
 Each size runs with a few and with more frames (flat memory: the second case must not need much more).
-Printed per case: particle-frames/s of the analysis and of the read, their ratio, seconds per frame and
-that cost over N log N relative to the smallest N (<= 1 means no faster growth than N log N).
+Printed per case: particle-frames/s of the analysis and of the read, their ratio, in wall-clock and in
+CPU time of the process (``time.process_time``: on a shared, loaded machine the wall clock mostly
+measures the other jobs), CPU seconds per frame and that cost over N log N relative to the smallest N
+(<= 1 means no faster growth than N log N).
 
     .venv/bin/python benchmarks/bench_analysis.py [--tiny] [--out DIR] [--sizes N ...]
 
@@ -88,16 +90,16 @@ def case(path: str, frames: int, trace: bool) -> dict:
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         u = mda.Universe(path, format="LAMMPSDUMP")
         for _ts in u.trajectory[:frames]:
             pass
-        read = time.perf_counter() - t0
+        read, read_cpu = time.perf_counter() - t0, time.process_time() - c0
     n = u.atoms.n_atoms
     del u
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     a = DepositAnalysis(DumpTrajectory(path)).run(stop=frames)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     peak = float("nan")
     if trace:
@@ -109,6 +111,8 @@ def case(path: str, frames: int, trace: bool) -> dict:
     return {"particles": n, "frames": k, "analysis_s": wall, "read_s": read,
             "particle_frames_per_s": n * k / wall, "read_particle_frames_per_s": n * k / read,
             "ratio_to_read": read / wall, "s_per_frame": wall / k,
+            "cpu_particle_frames_per_s": n * k / cpu, "cpu_read_particle_frames_per_s": n * k / read_cpu,
+            "cpu_ratio_to_read": read_cpu / cpu, "cpu_s_per_frame": cpu / k,
             "tracemalloc_peak_MB": peak, "maxrss_MB": rss,
             "final_state": a.final["state"], "final_packing": a.final["packing_density"]}
 
@@ -143,11 +147,12 @@ def main(argv=None) -> None:
     base = min(rows, key=lambda r: r["particles"])
     nlogn0 = base["particles"] * math.log(base["particles"])
     for r in rows:
-        r["cost_over_nlogn"] = (r["s_per_frame"] / (r["particles"] * math.log(r["particles"]))) / (
-            base["s_per_frame"] / nlogn0)
+        r["cost_over_nlogn"] = (r["cpu_s_per_frame"] / (r["particles"] * math.log(r["particles"]))) / (
+            base["cpu_s_per_frame"] / nlogn0)
     C.finish(args.out, "analysis", rows,
              ["particles", "frames", "particle_frames_per_s", "read_particle_frames_per_s", "ratio_to_read",
-              "s_per_frame", "cost_over_nlogn", "tracemalloc_peak_MB", "maxrss_MB", "final_state"],
+              "cpu_particle_frames_per_s", "cpu_read_particle_frames_per_s", "cpu_ratio_to_read",
+              "cpu_s_per_frame", "cost_over_nlogn", "tracemalloc_peak_MB", "maxrss_MB", "final_state"],
              "DepositAnalysis against MDAnalysis's bare read of the same dump (side by side per case)")
     for n in sizes:
         few, many = [r for r in rows if r["particles"] == n][:2]
