@@ -291,7 +291,7 @@ def _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points
                 tree = cKDTree(pts)
                 # how far a point's cell may reach: a few of its nearest-neighbour distances
                 dk, _ = tree.query(pts[:n], k=min(2 * d + 2, m))
-                down = np.repeat(2.5 * dk[:, -1:] + 2.0 * amax, d, axis=1)
+                down = np.repeat(1.5 * dk[:, -1:] + 1.0 * amax, d, axis=1)
                 up = down.copy()
                 for k in np.nonzero(~periodic)[0]:
                     # a cell that reaches a fixed wall needs the mirror images across it
@@ -383,7 +383,9 @@ def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_roun
     a halo around it; the halo is doubled until no point outside it cuts an owned cell (the same
     exact check), so the cells are those of the single triangulation (None: one triangulation).
     """
-    tile_points = TILE_POINTS if tile_points is None else (int(tile_points) or None)
+    tile_points = int(TILE_POINTS if tile_points is None else tile_points) or None
+    if tile_points is not None and tile_points < 16:
+        raise ValueError(f"tile_points = {tile_points}: 0 (one triangulation) or at least 16")
     points = np.asarray(points, dtype=float)
     radii = np.asarray(radii, dtype=float)
     lo = np.asarray(box_lo, dtype=float)
