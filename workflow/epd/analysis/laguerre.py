@@ -276,7 +276,7 @@ def _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points
     measure = np.zeros(n)
     open_cell = np.zeros(n, dtype=bool)
     parts, verts = [], []
-    if tile_points is None or m <= tile_points or d == 3:  # 3D: the halo of a tile costs more than it saves
+    if tile_points is None or n <= tile_points or d == 3:  # 3D: the halo of a tile costs more than it saves
         groups: list[tuple[np.ndarray | None, np.ndarray]] = [(np.arange(m), np.arange(n))]
     else:
         groups = [(None, t) for t in _tiles(pts, np.arange(n), int(tile_points))]
@@ -402,9 +402,9 @@ def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_roun
     if margin is None:
         spacing = float(np.prod(L) / n) ** (1.0 / d)
         margin = 3.0 * spacing + 6.0 * amax
-        if tile_points is not None and n > tile_points and d == 2:
+        if d == 2:
             # a dense deposit under a dilute suspension: the dilute cells reach further than the mean
-            # spacing says, and a rebuild of a large set costs more than a wider margin
+            # spacing says, and a rebuild (with every image) costs more than a wider margin
             dk, _ = cKDTree(points).query(points, k=min(2 * d + 1, n))
             margin = max(margin, 3.0 * float(dk[:, -1].max()) + 2.0 * amax)
     margin = min(float(margin), float(L.max()))
