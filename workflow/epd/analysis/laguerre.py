@@ -320,7 +320,8 @@ def _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points
                 if everything or (out[5].size == 0 and not _cuts(tree, pts, rad, c[near], pw[near], amax,
                                                                    exclude=inside).size):
                     break
-                halo = max(2.0 * halo, 0.25 * float(np.max(t_hi - t_lo)))
+                # grow by the size of the tile itself (its reach box may be tall: a wall far away)
+                halo = max(2.0 * halo, 0.25 * float(np.max(q.max(axis=0) - q.min(axis=0))) + 2.0 * amax)
         else:
             out = _cells(pts, rad, kind, orig, n, sub, own)
         owner, value, ii, jj, ww, open_own, c, pw = out
@@ -374,8 +375,9 @@ def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_roun
     ``margin`` is the initial image margin (default: 3 mean spacings + 6 max radii). After each
     construction the result is checked exactly: every vertex of an original's cell must have no
     left-out (first-order) image with a smaller power distance than its own generators, and no
-    original cell may be open; otherwise the tessellation is rebuilt with all first-order
-    images of the offending kind (periodic or mirror; margin = box size). A dilute region or an empty top of the box makes large cells and may
+    original cell may be open; otherwise the tessellation is rebuilt with the offending kind's
+    margin (periodic or mirror) tripled, and in the last of ``max_rounds`` with every first-order
+    image (margin = box size). A dilute region or an empty top of the box makes large cells and may
     need a larger margin; the check keeps the result independent of the initial margin.
 
     ``tile_points`` (2D): above this many points (originals and kept images) the originals are split
@@ -410,17 +412,20 @@ def power_diagram(points, radii, box_lo, box_hi, periodic, margin=None, max_roun
     margin = min(float(margin), float(L.max()))
     mirror_margin = margin
     full = float(L.max())
-    for _ in range(max_rounds):
+    for k in range(max_rounds):
         diag, bad, open_cell = _diagram(points, radii, lo, hi, periodic, margin, mirror_margin, tile_points)
         if not bad and not open_cell.any():
             return diag
         if margin >= full and mirror_margin >= full:
             return diag
         # the default margin fails mostly where an empty part of the box (e.g. above the
-        # suspension) makes cells that reach far; there every image of that kind matters
-        # periodic images first (a missing mirror of a missing periodic image counts as a mirror)
-        if (PERIODIC_IMAGE in bad or open_cell.any()) and margin < full:
-            margin = full
-        else:
-            mirror_margin = full
+        # suspension) makes cells that reach far: the offending kind's margin is tripled, and the
+        # last round takes every first-order image (exact by construction)
+        if k + 2 >= max_rounds:
+            margin = mirror_margin = full
+            continue
+        if PERIODIC_IMAGE in bad or open_cell.any():
+            margin = min(full, 3.0 * margin)
+        if MIRROR_IMAGE in bad or not (PERIODIC_IMAGE in bad or open_cell.any()):
+            mirror_margin = min(full, 3.0 * mirror_margin)
     return diag
