@@ -1,6 +1,7 @@
 # Two entry points for users (see README):
 #   make demo   -- set up .venv if needed, run the default scene and draw it
-#   make test   -- set up .venv if needed, run the test suite
+#   make test   -- set up .venv if needed, run the test suite (in parallel)
+#   make test-fast -- the tests that start neither LAMMPS nor a process (docs/developer/testing.md)
 # Everything installs from requirements.lock (exact pins) into .venv.
 
 PYTHON ?= python3.11
@@ -9,7 +10,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= results/default
 
-.PHONY: demo test lint venv clean-venv bench study report
+.PHONY: demo test test-fast lint venv clean-venv bench study report
 
 venv: $(STAMP)
 
@@ -23,9 +24,19 @@ $(STAMP): requirements.lock pyproject.toml
 demo: $(STAMP)
 	$(BIN)/epd demo -o $(OUT)
 
-# the test command: lint and type check first (seconds), then the suite
+# pytest-xdist workers (auto: one per physical core); tests sharing a module fixture stay on one worker
+# (--dist loadgroup; tests/conftest.py groups them and schedules the long modules first)
+TEST_WORKERS ?= auto
+XDIST := -n $(TEST_WORKERS) --dist loadgroup
+# the fast tier: what starts neither LAMMPS nor a process, and is not slow (the markers: tests/conftest.py)
+FAST  := not (lammps or subprocess or mpi or slow)
+
+# the test command: lint and type check first (seconds), then the whole suite
 test: lint
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+	$(BIN)/python -m pytest $(XDIST) $(PYTEST_ARGS)
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest $(XDIST) -m "$(FAST)" $(PYTEST_ARGS)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -240,6 +240,7 @@ def _readme_section(title: str) -> list[str]:
     return text[start:end].splitlines()
 
 
+@pytest.mark.slow  # about a minute: it resolves every recorded run's scene and time step again
 def test_the_readme_full_study_rows_are_the_committed_record():
     """The README's full-study table (stable and flocculated) holds every row of the committed record
     (benchmarks/records/study_full: the runs' result.json and run.json) digit for digit, and every recorded run
