@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -45,3 +47,14 @@ def test_bad_csv_names_the_problem(tmp_path, text, field):
 def test_missing_file():
     with pytest.raises(InputError, match="zeta_curve"):
         ZetaCurve.from_csv("/nonexistent.csv")
+
+
+def test_the_default_curve_is_package_data_and_the_same_as_potentials(repo_root):
+    """epd reads its default curve from the package (an installed wheel has it); potentials/ keeps the same
+    file for readers of the repository."""
+    import epd
+    from epd.physics.zeta import DEFAULT_ZETA_CSV
+    packaged = Path(str(DEFAULT_ZETA_CSV))
+    assert packaged.is_relative_to(Path(epd.__file__).parent)
+    assert packaged.read_bytes() == (repo_root / "potentials" / "zeta_ZrO2_paper_fig1.csv").read_bytes()
+    assert ZetaCurve.default().source == str(packaged)

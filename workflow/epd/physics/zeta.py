@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +16,9 @@ import numpy as np
 from ..errors import InputError
 from .pchip import Pchip
 
-POTENTIALS_DIR = Path(__file__).resolve().parents[3] / "potentials"
-DEFAULT_ZETA_CSV = POTENTIALS_DIR / "zeta_ZrO2_paper_fig1.csv"
+# package data (epd/data), so that an installed wheel has it; potentials/ holds the same file for readers
+# of the repository (tests/physics/test_zeta.py keeps the two identical)
+DEFAULT_ZETA_CSV = resources.files("epd") / "data" / "zeta_ZrO2_paper_fig1.csv"
 
 
 @dataclass(frozen=True)
@@ -67,8 +69,9 @@ class ZetaCurve:
 
     @classmethod
     def default(cls) -> ZetaCurve:
-        """The paper's ZrO2 curve (potentials/zeta_ZrO2_paper_fig1.csv)."""
-        return cls.from_csv(DEFAULT_ZETA_CSV)
+        """The paper's ZrO2 curve (epd/data/zeta_ZrO2_paper_fig1.csv, a copy of potentials/'s)."""
+        with resources.as_file(DEFAULT_ZETA_CSV) as path:
+            return cls.from_csv(path)
 
     def __call__(self, pH):
         """zeta in V at the given pH (array); constant outside the tabulated range."""

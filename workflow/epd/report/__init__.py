@@ -6,7 +6,7 @@
   run ids), and its recomputation;
 - :mod:`epd.report.boundaries`: where our phase boundaries lie on a campaign's grid;
 - :mod:`epd.report.figures`: Fig. 3 packings and bars, Fig. 4 diagrams with the paper's boundaries;
-- :mod:`epd.report.build`: the page (workflow/report/reproduction/report.md + config prose).
+- :mod:`epd.report.build`: the page (epd/report/templates/reproduction.md + config prose).
 
 The rules are in workflow/rules/report.smk; the configs are config/report.yaml and report_tiny.yaml.
 """

@@ -4,7 +4,7 @@ Inputs are the report config (``config["report"]``), the campaigns' manifests an
 summaries (docs/reproduction/data/): nothing here runs a simulation. Every number in the text goes
 through :class:`epd.report.numbers.Numbers`, which records it in numbers.json with the statistic,
 the quantity and the run ids it comes from. Prose comes from the config (no literal numbers: paper
-numbers are ``{paper:KEY}``) and the page skeleton from workflow/report/reproduction/report.md.
+numbers are ``{paper:KEY}``) and the page skeleton from epd/report/templates/reproduction.md.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ import datetime as _dt
 import json
 import os
 import platform
+from importlib import resources
 from pathlib import Path
 from string import Template
 
@@ -25,7 +26,7 @@ from . import figures
 from .boundaries import find_brackets
 from .numbers import NA, Numbers, check_prose, resolve
 
-TEMPLATE = Path(__file__).resolve().parents[2] / "report" / "reproduction" / "report.md"
+TEMPLATE = resources.files("epd.report") / "templates" / "reproduction.md"  # package data
 KINDS = ("fig3", "phase_diagram", "compare", "settings", "differences", "cost")
 
 
