@@ -27,12 +27,12 @@ def deck_from(name: str, **changes):
     return build_deck(scene_from_dict(d, base_dir=SCENES_DIR))
 
 
-def setup_lammps(deck, folder, monkeypatch):
+def setup_lammps(deck, folder, monkeypatch, log=None):
     """Write the deck into folder, run its setup in a new LAMMPS with cwd = folder for the rest of the test
-    (LAMMPS opens the dump file at the first run); a no-op callback if the deck has one."""
+    (LAMMPS opens the dump file at the first run); a no-op callback if the deck has one. ``log``: its log file."""
     deck.write(folder)
     monkeypatch.chdir(folder)
-    lmp = new_lammps()
+    lmp = new_lammps(log=log)
     lmp.command(ARM_CALLBACK)  # as epd run: arms the deck's guarded fix external
     lmp.commands_string(deck.setup)
     if deck.callback is not None:
@@ -52,7 +52,7 @@ def setup_commands(deck, folder, periodic: bool = False) -> str:
         if periodic and line.startswith("boundary"):
             line = "boundary p p p"
         if line.startswith("read_data"):
-            line = f"read_data {folder}/particles.data"
+            line = line.replace("read_data particles.data", f"read_data {folder}/particles.data", 1)
         for name in deck.files:
             line = line.replace(f" {name} ", f" {folder}/{name} ")
         out.append(line)

@@ -31,7 +31,7 @@ def styles(text):
             t = [w.strip('"') for w in t[t.index("then") + 1:]]
         if t[0] == "pair_style":
             pair |= {w for w in t[1:] if w in ("table", "granular", "gran/hertz/history", "zero", "lj/cut")}
-        if t[0] == "fix":
+        if t[0] == "fix" and t[1] != "epd_charge":  # every deck's charge (atom_style sphere): checked below
             fixes.add(t[3])
     return pair, fixes
 
@@ -66,6 +66,8 @@ def test_deck_has_exactly_the_styles_of_its_effects(effects, integ, pair, fix):
     p, f = styles(deck.text())
     assert p == pair
     assert f == base_fixes(integ, fix)
+    charge = [ln for ln in deck.text().splitlines() if ln.startswith("fix epd_charge ")]
+    assert charge == ["fix epd_charge all property/atom q ghost yes"]
     assert ("fix epd_callback" in deck.text()) == ("electrolysis" in effects)
     assert (deck.callback is not None) == ("electrolysis" in effects)
     if integ == "brownian":

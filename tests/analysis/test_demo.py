@@ -4,15 +4,20 @@ density and psi6 of the deposit and the state ahead of it, and draws the deposit
 import json
 import re
 
+import pytest
+
 from epd.cli import main
 
 NUM = r"([0-9]+\.[0-9]+)"
 
 
+@pytest.mark.lammps  # through main(["demo"]): the collection-time marking cannot see which command runs
+@pytest.mark.slow
 def test_demo_prints_numeric_packing_psi6_and_state(repo_root, tmp_path, capsys):
     out = tmp_path / "demo"
     assert main(["demo", "-o", str(out), "--no-progress"]) == 0
-    text = capsys.readouterr().out
+    cap = capsys.readouterr()
+    text = cap.out
     phi = re.search(rf"deposit packing density {NUM} \(area fraction of its band, (\d+) particles\)", text)
     psi = re.search(rf"deposit psi6 {NUM}", text)
     state = re.search(r"suspension ahead of the deposit: (\w+)", text)
@@ -24,6 +29,10 @@ def test_demo_prints_numeric_packing_psi6_and_state(repo_root, tmp_path, capsys)
     assert state.group(1) == final["state"] == "stable"
     assert 0.6 < final["packing_density"] < 0.91 and final["psi6"] > 0.7
     assert re.search(r"after 1 s: \d+ of 140 particles in the deposit", text)
+    # a clean first run: LAMMPS warns of nothing (and epd run says nothing of warnings)
+    log = (out / "run" / "log.lammps").read_text()
+    assert "read_data" in log and not [ln for ln in log.splitlines() if ln.startswith("WARNING")]
+    assert "LAMMPS warning" not in cap.out + cap.err
     assert (out / "deposit.png").stat().st_size > 10_000
     # the README quotes the demo's headline: it must be what the demo prints (rerun and paste when it changes)
     readme = (repo_root / "README.md").read_text()

@@ -143,10 +143,12 @@ def _data_file(model) -> str:
              f"seed {d['numerics']['seed']}); units micro", "",
              f"{len(model.positions_um)} atoms", f"{model.n_types} atom types", "",
              f"0.0 {size[0]:.10g} xlo xhi", f"0.0 {size[1]:.10g} ylo yhi", f"{zlo:.10g} {zhi:.10g} zlo zhi", "",
-             "Atoms # hybrid", ""]  # columns: id type x y z diameter density q
+             "Atoms # sphere", ""]  # columns: id type diameter density x y z
+    charges = ["", "Charges", ""]  # id q, read by the deck's fix property/atom q
     for i, (p, c) in enumerate(zip(model.positions_um, model.particle_class, strict=True)):
         cl = model.classes[c]
         t = model.type_id(model.bulk_bin, cl.index)
         q = sum(qq for e in model.effects if (qq := e.initial_charge(model, cl)) is not None)
-        lines.append(f"{i + 1} {t} {p[0]:.12g} {p[1]:.12g} {p[2]:.12g} {U.length_to_lammps(2 * cl.radius_m):.12g} {rho:.12g} {q:.12g}")
-    return "\n".join(lines) + "\n"
+        lines.append(f"{i + 1} {t} {U.length_to_lammps(2 * cl.radius_m):.12g} {rho:.12g} {p[0]:.12g} {p[1]:.12g} {p[2]:.12g}")
+        charges.append(f"{i + 1} {q:.12g}")
+    return "\n".join(lines + charges) + "\n"

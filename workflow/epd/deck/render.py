@@ -21,6 +21,9 @@ from ..contract import (
 )
 from .wall_tables import wall_range_um
 
+CHARGE_FIX = "epd_charge"  # fix property/atom q: the charge of atom_style sphere
+NO_PAIRS = "# no pair interaction in this scene"
+
 if TYPE_CHECKING:
     from .model import Model
 
@@ -165,7 +168,7 @@ def _pair_style(ctx) -> list[str]:
     for e in m.effects:
         styles += e.pair_styles(ctx)
     if not styles:
-        return ["# no pair interaction in this scene"]
+        return [NO_PAIRS]
     if len(styles) == 1:
         return [f"pair_style {styles[0]}"]
     return [f"pair_style hybrid/overlay {' '.join(styles)}"]
@@ -183,26 +186,34 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     skin = v("neighbor_skin", U.length_to_lammps(d["numerics"]["neighbor_skin_nm"] * 1e-9), "neighbor skin (um)")
     settings = []
     if resume is None:
-        settings += ["units micro", f"dimension {dim}", "atom_style hybrid sphere charge",
-                     "boundary p f p", "atom_modify map yes"]
+        # sphere (per-atom mass from diameter and density) with the charge from fix property/atom:
+        # "hybrid sphere charge" would warn that it also defines per-type masses, which it never uses
+        settings += ["units micro", f"dimension {dim}", "atom_style sphere", "boundary p f p", "atom_modify map yes"]
     else:
         settings += [f"read_restart {resume}"]
     settings += [f"neighbor {skin} bin", "neigh_modify delay 0 every 1 check yes"]
     if any(e.needs_ghost_velocities for e in effects):
         settings.append("comm_modify vel yes  # a pair style needs ghost velocities")
     settings.append(f"timestep {dt}")
+    pair_style = _pair_style(ctx)
+    if pair_style == [NO_PAIRS]:
+        # what LAMMPS would otherwise warn about: with no pair style it cannot sort atoms by neighbour bins
+        # and gives ghosts no cutoff; neither matters without pairs, so say so explicitly
+        settings += ["atom_modify sort 0 0.0  # no pair style: no sorting by neighbour bins",
+                     f"comm_modify cutoff {skin}  # no pair style: ghosts within the skin only"]
     body = [_banner("settings") + "\n".join(settings)]
     # force model (effects render first: they register variables and initial commands)
-    force = [_banner("force model (one section per effect)"), "\n".join(_pair_style(ctx))]
+    force = [_banner("force model (one section per effect)"), "\n".join(pair_style)]
     if model.tables:
         force.append(_section("pair tables", ctx.pair_table_lines()))
     if model.wall_tables:
         force.append(_section("electrode tables (sphere-plate terms)", ctx.wall_table_lines()))
     force += [e.to_lammps(ctx) for e in effects]
     # particles
-    part = []
+    # per-atom charge q (restored from a restart by redefining the fix after read_restart)
+    part = [f"fix {CHARGE_FIX} all property/atom q ghost yes"]
     if resume is None:
-        part.append(f"read_data {DATA_FILE}")
+        part.append(f"read_data {DATA_FILE} fix {CHARGE_FIX} NULL Charges")
         for c in model.classes:
             types = " ".join(str(model.type_id(b.index, c.index)) for b in model.bins)
             part.append(f"group {c.group} type {types}  # size class {c.index}: radius {c.radius_m * 1e9:g} nm")

@@ -186,10 +186,12 @@ def _run(driver: Driver, restart, stop: int, old: dict) -> RunResult:
             with contextlib.suppress(OSError):  # nothing more to do when not even run.json can be written
                 rec.finish_json(driver, seg, result, status, error, log_offset, signum)
         if driver.rank == 0 and result is not None:
-            n = driver.data["lammps_warnings"]["count"]
-            if n:
-                print(f"epd run: {n} LAMMPS warning(s) in log.lammps, summarised in run.json lammps_warnings",
-                      file=sys.stderr)
+            warned = driver.data["lammps_warnings"]
+            if warned["count"]:
+                # the shipped scenes' decks raise none: name the one that came, so it is not a riddle
+                first = warned["messages"][0]["message"] if warned["messages"] else ""
+                print(f"epd run: {warned['count']} LAMMPS warning(s) in log.lammps (most often: {first!r}), "
+                      "summarised in run.json lammps_warnings", file=sys.stderr)
 
 
 def _write_scene_yaml(scene, path: Path) -> None:
