@@ -89,8 +89,10 @@ def _codes(code: types.CodeType):
 
 class _Scanner:
     """What an object's code may start, by the names it refers to, followed through our own functions,
-    classes (the methods named in the code) and modules (the attributes named). Names only: a call on an
-    object the scanner cannot resolve is missed, and the guard then asks for a marker by hand."""
+    classes (all their methods: an object of ours that is used may have any of them called) and modules (the
+    attributes named). Names only: a call the scanner cannot resolve (a value from a dict, an argument, a
+    method of an object passed in; inside a call cycle, the part found after the cycle closes) is missed,
+    and the guard then asks for a marker by hand."""
 
     def __init__(self):
         self.heavy = _heavy_objects()

@@ -82,7 +82,7 @@ if "report" in config:
             paper=_report_path(REPORT["paper_numbers"]),
             # the generator and the page skeleton: a changed one rebuilds the page (not the runs)
             generator=sorted(glob.glob(os.path.join(os.path.dirname(epd.__file__), "report", "*.py")))
-            + [os.path.join(workflow.basedir, "workflow", "report", "reproduction", "report.md")],
+            + [os.path.join(os.path.dirname(epd.__file__), "report", "templates", "reproduction.md")],
         output:
             md=REPORT_MD,
             numbers=f"{REPORT_DATA}/numbers.json",
