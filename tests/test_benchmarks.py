@@ -235,6 +235,7 @@ RECORD = BENCH / "records" / "study_full"
 STUDY_TABLE = BENCH.parent / "docs" / "studies" / "_includes" / "study_full_paired.md"
 
 
+@pytest.mark.slow  # about a minute: it resolves every recorded run's scene and time step again
 def test_the_study_pages_table_is_the_committed_record():
     """The full study's table on docs/studies/accuracy.md (the file it includes) is what the committed record
     (benchmarks/records/study_full: the runs' result.json and run.json) gives, byte for byte, and every recorded
