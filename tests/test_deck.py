@@ -37,7 +37,7 @@ def styles(text):
 
 
 def base_fixes(integrator, extra=()):
-    return {"brownian" if integrator == "brownian" else "nve/sphere", "wall/reflect", "enforce2d", *extra}
+    return {"brownian" if integrator == "brownian" else "nve/sphere", "wall/reflect", "enforce2d", "balance", *extra}
 
 
 CASES = [
@@ -98,6 +98,29 @@ def test_layout_header_variables_sections():
     assert "read_restart restart/restart.1000.bin" in r and "read_data" not in r and "append yes" in r
     assert "\nset group" not in r and "\nunits micro" not in r and "\ngroup size_1" not in r
     assert "fix epd_state all property/atom" in r and "pair_coeff" in r
+
+
+@pytest.mark.parametrize(("dim", "grid", "shift"), [(2, "* 1 1", "x"), (3, "* 1 *", "xz")])
+def test_decomposition_cuts_across_the_field_and_balances_on_resume_too(dim, grid, shift):
+    """No cut along y (the drift direction): the grid comes before the box, fresh and resumed, and the balance too."""
+    over = {"domain": {"dimension": 3, "size_um": [10.0, 30.0, 10.0]}} if dim == 3 else {}
+    deck = deck_of(["van_der_waals", "double_layer", "contact", "drag", "brownian", "drift"], **over)
+    fresh, resumed = deck.setup, deck.resume_setup("restart/restart.1000.bin")
+    for text, box in ((fresh, "read_data"), (resumed, "read_restart")):
+        assert text.count(f"\nprocessors {grid}\n") == 1 and text.index("\nprocessors ") < text.index(f"\n{box} ")
+        assert re.search(rf"^fix epd_balance all balance \S+ \S+ shift {shift} \S+ \S+$", text, re.M), text
+    assert f"# MPI decomposition: processors {grid}, cuts across the field only" in deck.text()
+
+
+def test_ghost_charges_are_exchanged_only_when_a_pair_style_reads_them():
+    from epd.deck.render import pair_reads_charge
+
+    deck = deck_of(["van_der_waals", "double_layer", "contact", "drag", "drift", "electrolysis"])
+    assert deck.callback is not None and not deck.callback.ghost_charge  # tables + granular: q only in fix efield
+    assert not pair_reads_charge(deck.setup)
+    assert pair_reads_charge("pair_style hybrid/overlay table linear 100 coul/debye 1.0 2.5\n")
+    assert pair_reads_charge("pair_style lj/cut 2.5\nkspace_style pppm 1e-4\n")
+    assert not pair_reads_charge("pair_style lj/cut 2.5  # not coul/long\nkspace_style none\n")
 
 
 def test_dt_ten_times_over_limit_is_refused_with_limit_and_suggestion():

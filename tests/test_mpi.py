@@ -48,11 +48,13 @@ def _restart_positions(path):
 
 @pytest.mark.lammps
 @pytest.mark.mpi
-def test_two_ranks_match_one_rank_with_type_changes(tmp_path):
+@pytest.mark.parametrize("kind", ["mini", "mini_types_only"])
+def test_two_ranks_match_one_rank_with_type_changes(tmp_path, kind):
+    """Type changes cross the rank boundary: with the charges in the ghost exchange and without (types only)."""
     from epd.run import run_deck
 
     serial = run_deck(_mini(), tmp_path / "serial", progress=False, comm=None)
-    proc = _mpirun([str(Path(__file__)), "mini", str(tmp_path / "mpi")])
+    proc = _mpirun([str(Path(__file__)), kind, str(tmp_path / "mpi")])
     assert proc.returncode == 0, proc.stderr[-2000:]
     data = np.load(tmp_path / "mpi" / "final.npz")
     assert int(data["nranks"]) == 2
@@ -128,14 +130,78 @@ def test_sigterm_of_epd_run_np2_stops_both_ranks_at_a_chunk_end(tmp_path):
     assert restart_files(out)[-1][0] == meta["steps"]
 
 
+def _skewed_deck(balance: bool):
+    """tiny's physics, 200 particles in a 40 um wide box, then only those in the left third kept (laterally skewed)."""
+    import dataclasses
+
+    import yaml
+
+    from epd.contract import DATA_FILE
+    from epd.deck import build_deck
+    from epd.scene import scene_from_dict
+
+    d = yaml.safe_load((HERE.parent / "config" / "scenes" / "tiny.yaml").read_text())
+    d["particles"]["count"] = 200
+    d["domain"]["size_um"] = [40.0, 16.0]
+    d["effects"] = [e for e in d["effects"] if e not in ("brownian", "electrolysis")]
+    deck = build_deck(scene_from_dict(d))
+    head, atoms = deck.files[DATA_FILE].split("Atoms # hybrid\n\n")
+    kept = [ln.split() for ln in atoms.splitlines() if ln.strip() and float(ln.split()[2]) < 40.0 / 3]
+    body = "\n".join(" ".join([str(i + 1), *w[1:]]) for i, w in enumerate(kept)) + "\n"
+    head = head.replace("200 atoms", f"{len(kept)} atoms")
+    setup = deck.setup if balance else deck.setup.replace("\nfix epd_balance ", "\n# fix epd_balance ")
+    return dataclasses.replace(deck, setup=setup, files={**deck.files, DATA_FILE: head + "Atoms # hybrid\n\n" + body})
+
+
+@pytest.mark.lammps
+@pytest.mark.mpi
+def test_two_ranks_share_a_laterally_gathered_suspension_fresh_and_resumed(tmp_path):
+    """The deck's grid cuts across the field and its balance shifts the cut to the particles, also after a resume.
+
+    Every particle in the left third of the box: the even cut at x = Lx/2 leaves one rank idle (the control
+    without the balance fix: no local particle on one rank); the deck's balance gives each rank about half
+    (threshold 1.1), in the first segment and in the resumed one (read_restart, the cut rebuilt).
+    """
+    from epd.run.lammps_log import log_timings
+
+    for kind in ("skewed", "skewed_nobalance"):
+        proc = _mpirun([str(Path(__file__)), kind, str(tmp_path / kind)], timeout=240)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+    # LAMMPS prints the per-rank counts after a segment's last chunk (post yes)
+    runs = [r for r in log_timings(tmp_path / "skewed" / "log.lammps") if r.per_rank]
+    assert len(runs) == 2 and {r.procs for r in runs} == {2}
+    for r in runs:  # both segments: fresh (steps 0..200) and resumed (..300)
+        ave, hi, lo = r.per_rank["Nlocal"]
+        assert lo / hi >= 0.8, f"particles per rank {lo:g} .. {hi:g}"
+    control = [r for r in log_timings(tmp_path / "skewed_nobalance" / "log.lammps") if r.per_rank]
+    assert control and all(r.per_rank["Nlocal"][2] == 0 for r in control), "the skew leaves one rank empty"
+    import json
+
+    meta = json.loads((tmp_path / "skewed" / "run.json").read_text())
+    assert [s["lammps_timer"]["procs"] for s in meta["segments"]] == [2, 2]
+    assert all(s["lammps_timer"]["nlocal_min_over_max"] >= 0.8 for s in meta["segments"])
+
+
 def _main(argv):
-    from epd.run import run_deck, world_comm
+    from epd.run import resume_deck, run_deck, world_comm
 
     kind, out = argv[0], Path(argv[1])
     comm = world_comm()
     assert comm is not None and comm.Get_size() == 2
-    assert kind == "mini"
-    res = run_deck(_mini(), out, progress=False, comm=comm)
+    if kind.startswith("skewed"):
+        deck = _skewed_deck(balance=kind == "skewed")
+        run_deck(deck, out, steps=200, progress=False, comm=comm, chunk_steps=100)
+        if kind == "skewed":
+            resume_deck(deck, out, steps=100, progress=False, comm=comm, chunk_steps=100)
+        return
+    deck = _mini()
+    if kind == "mini_types_only":  # no pair style of the mini deck reads q
+        import dataclasses
+
+        deck = dataclasses.replace(deck, callback=dataclasses.replace(deck.callback, ghost_charge=False))
+    else:
+        assert kind == "mini"
+    res = run_deck(deck, out, progress=False, comm=comm)
     calls = comm.allreduce(res.callback["calls"], op=__import__("mpi4py.MPI", fromlist=["MIN"]).MIN)
     if comm.Get_rank() == 0:
         np.savez(out / "final.npz", nranks=comm.Get_size(), callback_calls_min=calls, **res.final)

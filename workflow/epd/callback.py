@@ -24,13 +24,18 @@ another rank) only when it rebuilds neighbour lists. A type change made by a han
 the pairs that see the particle through a ghost only at the next rebuild, so a pair crossing the
 periodic boundary (or a sub-domain boundary) would keep the old interaction for an unknown number
 of steps. After the handlers ran, the dispatcher finds the local atoms whose type or charge
-changed, gathers their ``(tag, type, q)`` over all ranks (one ``allgather`` of the counts plus
-three ``Allgatherv`` under MPI, nothing in serial) and writes the new values into every ghost with
-one of those tags (a ``searchsorted`` on the sorted changed tags). A change therefore takes effect
-for every pair from the very next force computation. The cost is O(nlocal + nghost) numpy work per
-callback when nothing changed and one small collective under MPI; ``benchmarks/bench_run.py``
-measures it. ``fix property/atom`` values are not copied to ghosts (no pair style reads them; a
-deck that needs ghost values of them would add it here).
+changed, gathers their ``(tag, type[, q])`` over all ranks (under MPI one ``Allgather`` of the
+counts and, when anything changed, one ``Allgatherv`` of the packed changes; nothing in serial)
+and writes the new values into every ghost with one of those tags (a ``searchsorted`` on the
+sorted changed tags). A change therefore takes effect for every pair from the very next force
+computation. Charges go to ghosts only when a pair style reads them (``ghost_charge``; the deck
+decides, epd.deck.render.pair_reads_charge): the electrophoretic charge that fix efield uses changes
+for every particle at every call (the field changes in time) and would make the exchange all atoms
+each call, while types change only for the particles that cross a state-bin edge. The exchange is
+thus proportional to what changed: O(nlocal + nghost) numpy work per callback plus, under MPI, 16
+bytes per changed atom on every rank; ``benchmarks/bench_run.py`` and ``bench_callback_mpi.py``
+measure it. ``fix property/atom`` values are not copied to ghosts (no pair style reads them; a deck
+that needs ghost values of them would add it here).
 
 Chunk boundaries
 ----------------
@@ -146,6 +151,8 @@ class Dispatcher:
     ghost_sync : bool
         Update ghosts after the handlers (see the module docstring). Off only for measurements
         and for the test that shows why it is needed.
+    ghost_charge : bool
+        Copy changed charges to ghosts too (needed only when a pair style reads ``q``).
     """
 
     def __init__(
@@ -158,6 +165,7 @@ class Dispatcher:
         comm=None,
         prop_names: Sequence[str] = (),
         ghost_sync: bool = True,
+        ghost_charge: bool = True,
     ):
         self.lmp = lmp
         self.fix_id = fix_id
@@ -173,6 +181,7 @@ class Dispatcher:
         self.last_step: int | None = None
         self._snapshot: _Snapshot | None = None
         self._has_q = int(lmp.extract_setting("q_flag")) == 1
+        self._ghost_q = self._has_q and bool(ghost_charge)
         self._installed = False
         self._dtypes: dict[str, int] = {}
         self._cache: dict[str, np.ndarray] = {}  # views of LAMMPS per-atom arrays, valid while nmax is
@@ -299,6 +308,10 @@ class Dispatcher:
         q = self._atom("q", nall) if self._has_q else None
         return nall, typ, q
 
+    def _ghost_charges(self, q):
+        """``q`` when ghosts must carry charges, else None (the ghost update then leaves them alone)."""
+        return q if self._ghost_q else None
+
     def dispatch(self, step: int, nlocal: int, tag=None, x=None) -> None:
         """Run the handlers for ``step`` on the current local atoms, then update ghosts.
 
@@ -346,7 +359,8 @@ class Dispatcher:
         self.stats.calls += 1
         self.stats.handler_s += t1 - t0
         if self.ghost_sync:
-            self._update_ghosts(nlocal, nall, snap.tag, snap.type, snap.q, typ, q)
+            gq = self._ghost_charges(q)
+            self._update_ghosts(nlocal, nall, snap.tag, snap.type, snap.q if gq is not None else None, typ, gq)
         self.stats.ghost_s += time.perf_counter() - t1
 
     # -- ghosts -------------------------------------------------------------------------------
@@ -399,12 +413,17 @@ class Dispatcher:
         if q is not None:
             changed |= q[:nlocal] != old_q
         idx = np.flatnonzero(changed)
-        ctag = tag_local[idx].astype(np.int64)
-        ctype = typ[:nlocal][idx].astype(np.int32)
-        cq = q[:nlocal][idx].astype(float) if q is not None else np.zeros(len(idx))
-        ctag, ctype, cq = self._allgather_changes(ctag, ctype, cq)
-        if len(ctag) == 0 or nall == nlocal:
+        # one int64 block per changed atom: tag, type (and the bits of q), one collective
+        packed = np.empty((len(idx), 2 if q is None else 3), dtype=np.int64)
+        packed[:, 0] = tag_local[idx]
+        packed[:, 1] = typ[:nlocal][idx]
+        if q is not None:
+            packed[:, 2] = np.ascontiguousarray(q[:nlocal][idx], dtype=np.float64).view(np.int64)
+        packed = self._allgather_changes(packed)
+        if len(packed) == 0 or nall == nlocal:
             return
+        ctag, ctype = packed[:, 0], packed[:, 1]
+        cq = packed[:, 2].view(np.float64) if q is not None else None
         order = np.argsort(ctag, kind="stable")
         stags = ctag[order]
         gtag = self._atom("id", nall)[nlocal:nall].astype(np.int64)
@@ -416,28 +435,28 @@ class Dispatcher:
         gi = nlocal + np.flatnonzero(hit)
         src = order[pos[hit]]
         typ[gi] = ctype[src]
-        if q is not None:
+        if cq is not None:
             q[gi] = cq[src]
         self.stats.ghost_updates += int(hit.sum())
 
-    def _allgather_changes(self, ctag, ctype, cq):
+    def _allgather_changes(self, packed: np.ndarray) -> np.ndarray:
+        """The rows (changed atoms) of every rank, concatenated in rank order (int64, same columns)."""
         comm = self.comm
         if comm is None or comm.Get_size() == 1:
-            return ctag, ctype, cq
+            return packed
         from mpi4py import MPI
 
-        counts = np.array(comm.allgather(len(ctag)), dtype=np.int64)
+        width = packed.shape[1]
+        counts = np.empty(comm.Get_size(), dtype=np.int64)
+        comm.Allgather(np.array([len(packed)], dtype=np.int64), counts)  # a buffer collective (no pickling)
         total = int(counts.sum())
         if total == 0:
-            return ctag[:0], ctype[:0], cq[:0]
+            return packed[:0]
+        counts *= width
         displ = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        out_tag = np.empty(total, dtype=np.int64)
-        out_type = np.empty(total, dtype=np.int32)
-        out_q = np.empty(total, dtype=float)
-        comm.Allgatherv(np.ascontiguousarray(ctag), [out_tag, counts, displ, MPI.INT64_T])
-        comm.Allgatherv(np.ascontiguousarray(ctype), [out_type, counts, displ, MPI.INT32_T])
-        comm.Allgatherv(np.ascontiguousarray(cq), [out_q, counts, displ, MPI.DOUBLE])
-        return out_tag, out_type, out_q
+        out = np.empty((total, width), dtype=np.int64)
+        comm.Allgatherv(np.ascontiguousarray(packed), [out, counts, displ, MPI.INT64_T])
+        return out
 
     # -- chunk boundaries ---------------------------------------------------------------------
 
@@ -470,7 +489,8 @@ class Dispatcher:
         for name, old in snap.props.items():
             self._atom(name, nlocal)[:] = old
         # ghosts: "changed" relative to the values the ghosts now hold (the post-handler ones)
-        self._update_ghosts(nlocal, nall, snap.tag, new_type, new_q, typ, q)
+        gq = self._ghost_charges(q)
+        self._update_ghosts(nlocal, nall, snap.tag, new_type, new_q if gq is not None else None, typ, gq)
         self._snapshot = None
         return True
 

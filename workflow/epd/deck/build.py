@@ -13,17 +13,21 @@ from ..scene import Scene
 from .model import Model, build_model
 from .pair_tables import _table_files
 from .placement import _data_file
-from .render import _banner, _render
+from .render import _banner, _render, pair_reads_charge
 from .wall_tables import _wall_table_files
 
 
 @dataclass(frozen=True)
 class CallbackSpec:
-    """The Python part of the time loop: ``fix <fix_id> external pf/callback <every> 1`` and its handlers."""
+    """The Python part of the time loop: ``fix <fix_id> external pf/callback <every> 1`` and its handlers.
+
+    ``ghost_charge``: a pair style reads ``q``, so the dispatcher copies changed charges to ghosts too.
+    """
 
     fix_id: str
     every: int
     handlers: tuple[Callable, ...]
+    ghost_charge: bool = True
 
 
 @dataclass(frozen=True)
@@ -76,7 +80,8 @@ def build_deck(scene: Scene) -> Deck:
     model = build_model(scene)
     setup, ctx = _render(model)
     handlers = [h for e in model.effects if (h := e.callback(ctx)) is not None]
-    cb = CallbackSpec(CALLBACK_FIX, model.data["numerics"]["callback_interval"], tuple(handlers)) if handlers else None
+    cb = CallbackSpec(CALLBACK_FIX, model.data["numerics"]["callback_interval"], tuple(handlers),
+                      ghost_charge=pair_reads_charge(setup)) if handlers else None
     files = {DATA_FILE: _data_file(model), **_table_files(model), **_wall_table_files(model)}
     bb = model.bins[model.bulk_bin]
     d = model.data

@@ -154,6 +154,21 @@ class DeckContext:
         return lines
 
 
+# LAMMPS pair styles whose forces read the per-atom charge (coul*, born/coul*, */tip4p*, dipole, thole, ...)
+_CHARGE_STYLES = re.compile(r"coul|tip4p|dipole|thole|drude|ewald|pppm|msm|gauss/cut|born/gauss")
+
+
+def pair_reads_charge(setup: str) -> bool:
+    """Whether a pair or kspace style of the deck ``setup`` reads ``q``, so ghosts must carry current charges."""
+    for raw in setup.splitlines():
+        words = raw.split("#", 1)[0].split()
+        if words and words[0] == "kspace_style" and words[1:2] != ["none"]:
+            return True
+        if words and words[0] == "pair_style" and any(_CHARGE_STYLES.search(w) for w in words[1:]):
+            return True
+    return False
+
+
 def _pair_style(ctx) -> list[str]:
     m = ctx.model
     styles = []
@@ -171,6 +186,34 @@ def _pair_style(ctx) -> list[str]:
     return [f"pair_style hybrid/overlay {' '.join(styles)}"]
 
 
+# The processor grid and the load balance (the same for every number of ranks; one rank ignores both).
+# Drift and gravity gather the particles at the cathode y = 0, first as a dense lower region, then as a
+# thin deposit: a cut along y would leave the ranks above it idle (measured: 2 ranks 0.89x of one), so
+# the grid cuts across the field only, and `fix balance` shifts the cuts along x (and z) as the deposit
+# gathers laterally. rcb (comm_style tiled) is not used: LAMMPS refuses it with the granular contact's
+# history ("Reverse comm fix variable not yet supported by CommTiled"), and its cuts would go along y.
+BALANCE_EVERY = 1000  # steps between imbalance checks (one reduction; a shift only when over the threshold)
+BALANCE_THRESHOLD = 1.1  # max/mean particles per rank that triggers a rebalance
+BALANCE_ITERATIONS = 10  # shift iterations per rebalance
+BALANCE_STOP = 1.05  # the shift stops at this max/mean
+
+
+def _decomposition(ctx) -> tuple[str, list[str]]:
+    """The ``processors`` command (before the box) and the load-balance section (after it)."""
+    dim = ctx.model.dim
+    grid, dims = ("* 1 1", "x") if dim == 2 else ("* 1 *", "xz")
+    v = ctx.var
+    every = v("balance_every", BALANCE_EVERY, "steps between load-balance checks")
+    thresh = v("balance_threshold", BALANCE_THRESHOLD, "max/mean particles per rank that triggers a shift")
+    iters = v("balance_iterations", BALANCE_ITERATIONS, "shift iterations per rebalance")
+    stop = v("balance_stop", BALANCE_STOP, "the shift stops at this max/mean")
+    lines = [f"# ranks cut across the field only (grid {grid}: no cut along y, the drift direction); the cuts",
+             f"# shift along {' and '.join(dims)} to equal particle counts at each run's setup (also after read_restart)",
+             f"# and every {BALANCE_EVERY} steps when max/mean > {BALANCE_THRESHOLD:g}; on one rank both do nothing",
+             f"fix epd_balance all balance {every} {thresh} shift {dims} {iters} {stop}"]
+    return f"processors {grid}", lines
+
+
 def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tuple[str, DeckContext]:
     ctx = DeckContext(model, resume_step)
     d = model.data
@@ -181,12 +224,13 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     dt = v("dt", U.time_to_lammps(model.dt_s), f"time step (us) = {model.dt_s:.6g} s")
     v("n_steps", model.n_steps, "steps of the whole run")  # used by the run section (Deck.text)
     skin = v("neighbor_skin", U.length_to_lammps(d["numerics"]["neighbor_skin_nm"] * 1e-9), "neighbor skin (um)")
+    processors, balance = _decomposition(ctx)
     settings = []
     if resume is None:
         settings += ["units micro", f"dimension {dim}", "atom_style hybrid sphere charge",
-                     "boundary p f p", "atom_modify map yes"]
+                     "boundary p f p", "atom_modify map yes", processors]
     else:
-        settings += [f"read_restart {resume}"]
+        settings += [processors, f"read_restart {resume}"]
     settings += [f"neighbor {skin} bin", "neigh_modify delay 0 every 1 check yes"]
     if any(e.needs_ghost_velocities for e in effects):
         settings.append("comm_modify vel yes  # a pair style needs ghost velocities")
@@ -231,6 +275,7 @@ def _render(model: Model, resume: str | None = None, resume_step: int = 0) -> tu
     if dim == 2:
         fx.append("fix planar all enforce2d")
     body.append(_banner("fixes: integrator and domain") + "\n".join(fx))
+    body.append(_banner("parallel decomposition and load balance") + "\n".join(balance))
     # output
     cols = " ".join(DUMP_COLUMNS + tuple(c for e in effects for c in e.dump_columns))
     out = [f"compute_modify thermo_temp extra/dof {dim}  # the default; read_restart would keep 3 in 2D",
@@ -284,6 +329,10 @@ def _header(model: Model, resume) -> str:
         lines.append(model.wall_report["cutoff_note"])
         for ls in model.wall_report["felt_landscapes"]:
             lines.append(f"  electrode, type {ls['type']} (bin {ls['bin']}, s{ls['size_class']}): {ls['summary']}")
+    grid, dims = ("* 1 1", "x") if model.dim == 2 else ("* 1 *", "x and z")
+    lines.append(f"MPI decomposition: processors {grid}, cuts across the field only (the particles gather at the "
+                 f"cathode, a cut along y would idle ranks); fix balance shifts the cuts along {dims} to equal "
+                 f"particle counts (rcb is refused by the granular contact history); no scene key changes this")
     lines += [f"WARNING: {w}" for w in model.warnings]
     lines.append("units micro: um, picogram, us, K, picocoulomb; see epd/lammps_units.py")
     return "\n".join("# " + ln if ln else "#" for ln in lines) + "\n"

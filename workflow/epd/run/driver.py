@@ -280,7 +280,8 @@ class Driver:
         spec = self.deck.callback
         if spec is not None:
             self.dispatcher = Dispatcher(self.lmp, spec.fix_id, spec.handlers, self.dt_s, comm=self.comm,
-                                         prop_names=property_atom_names(setup), ghost_sync=self.ghost_sync)
+                                         prop_names=property_atom_names(setup), ghost_sync=self.ghost_sync,
+                                         ghost_charge=spec.ghost_charge)
             self.dispatcher.install()
         self.natoms = int(self.lmp.get_natoms())
         self.step = self.first_step = int(self.lmp.extract_global("ntimestep"))

@@ -5,7 +5,8 @@ Keys: ``status`` (running, completed, failed, interrupted), ``run_id``, ``steps`
 scene (name, sha256, content), versions, ``interaction``, output intervals, ``dt_limit_s``, deck
 ``warnings``, ``table_report``, ``segments`` (one per ``epd run`` / ``--resume``), ``last_restart``,
 ``restarts`` (name -> step, bytes, sha256, recorded when written), ``files`` (the deck's files),
-``lammps_warnings`` (count and the distinct messages of log.lammps), ``error`` / ``failed_at_step``,
+``lammps_warnings`` (count and the distinct messages of log.lammps), per segment ``lammps_timer`` (LAMMPS's
+timer summed over the segment's runs, with the ranks' spread: epd.run.lammps_log), ``error`` / ``failed_at_step``,
 ``interrupted_at_step`` / ``signal``.
 
 Writes go to a temporary file in the folder then ``os.replace``; the temporary is removed when the write
@@ -29,6 +30,7 @@ import numpy as np
 
 from .. import __version__
 from ..contract import LOG_FILE, RESTART_DIR
+from .lammps_log import balance_summary, run_timings
 
 MAX_WARNING_KINDS = 20
 
@@ -98,6 +100,17 @@ def lammps_warnings(log: Path, offset: int = 0) -> Counter:
     return out
 
 
+def log_timer(log: Path, offset: int = 0) -> dict | None:
+    """LAMMPS's timer of the runs in ``log`` from byte ``offset`` on (epd.run.lammps_log.balance_summary)."""
+    try:
+        with log.open("rb") as fh:
+            fh.seek(offset)
+            text = fh.read().decode("utf-8", "replace")
+    except OSError:
+        return None
+    return balance_summary(run_timings(text)) or None
+
+
 def merge_warnings(old: dict | None, new: Counter) -> dict:
     """run.json's ``lammps_warnings``: {count, messages: [{message, count}] (most frequent first)}."""
     counts: Counter = Counter()
@@ -158,7 +171,7 @@ def finish_json(driver, seg: dict, result, status: str, error: str | None,
     data["lammps_warnings"] = merge_warnings(data.get("lammps_warnings"), warns)
     seg.update(end_step=driver.step if result is None else result.last_step, status=status,
                wall_time_s=result.wall_time_s if result is not None else time.perf_counter() - seg.pop("_t0"),
-               lammps_warnings=sum(warns.values()))
+               lammps_warnings=sum(warns.values()), lammps_timer=log_timer(driver.folder / LOG_FILE, log_offset))
     seg.pop("_t0", None)
     if result is not None:
         seg["atom_steps_per_s"] = result.atom_steps_per_s
