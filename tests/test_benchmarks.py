@@ -31,6 +31,7 @@ CASES = {
     "cutoff": ("cutoff", ["cutoff_h_nm", "atom_steps_per_s", "ratio_to_before"]),
     "deck_build": ("deck_build", ["build_deck_s", "lammps_read_s", "table_MB"]),
     "contact": ("contact", ["cpu_ns_per_atom_step", "step_ratio", "pair_wall_ns", "pair_ratio"]),
+    "step_cost": ("step_cost", ["ns_per_atom_step", "ratio_to_plain"]),
 }
 
 
