@@ -3,7 +3,9 @@
 The fixture starts munge, slurmctld and slurmd with .ci/slurm-up (installing slurm-wlm and munge
 from Debian when missing; root needed) and stops them afterwards if it started them. Every run
 and analysis is an sbatch job; one point runs as a 2-task MPI job (`srun --mpi=pmi2 -n 2 epd run`,
-the plugin's MPI way). The pipeline is bounded by `timeout -k`: a hang fails the test.
+the plugin's MPI way), and its log.lammps shows both ranks at work: the grid cut across the field
+(2 by 1 by 1) and LAMMPS's timer with even particle counts and pair and fix times on both ranks.
+The pipeline is bounded by `timeout -k`: a hang fails the test.
 Loopback Slurm has no accounting database, so the plugin queries job states with squeue.
 """
 
@@ -19,6 +21,7 @@ import pytest
 import yaml
 
 from epd.campaign import load_campaign, read_table
+from epd.run.lammps_log import log_timings
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
@@ -86,6 +89,18 @@ def test_tiny_campaign_through_the_slurm_profile_with_an_mpi_point(slurm, tmp_pa
         folder = wd / f"results/campaigns/tiny/runs/{mpi_point.id}/seed{seed}_np2"
         run = json.loads((folder / "run.json").read_text())
         assert run["status"] == "completed" and run["mpi_ranks"] == 2
-        assert "2 MPI tasks" in (folder / "log.lammps").read_text()
+        log = (folder / "log.lammps").read_text()
+        assert "2 MPI tasks" in log and "2 by 1 by 1 MPI processor grid" in log  # no cut along y
+        # balanced work (LAMMPS's timer after the last chunk): the particle counts are deterministic (the
+        # balance shifts the cut to equal counts); the times are the ranks' wall clocks on a shared machine
+        # (a rank without particles would show ~0.01)
+        timed = [r for r in log_timings(folder / "log.lammps") if r.sections]
+        assert timed and timed[-1].procs == 2
+        last = timed[-1]
+        _, most, least = last.per_rank["Nlocal"]
+        spread = {k: last.sections[k][0] / last.sections[k][2] for k in ("Pair", "Modify")}
+        print(f"seed {seed}: particles per rank {least:g}..{most:g}, time min/max {spread}")
+        assert least / most >= 0.6, f"particles per rank {least:g}..{most:g}"
+        assert all(v >= 0.25 for v in spread.values()), spread
     assert sorted(r["mpi_ranks"] for r in rows) == [1] * 6 + [2] * 2
     assert (wd / "results/campaigns/tiny/phase_diagram.png").stat().st_size > 10000
