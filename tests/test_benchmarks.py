@@ -32,6 +32,7 @@ CASES = {
     "deck_build": ("deck_build", ["build_deck_s", "lammps_read_s", "table_MB"]),
     "contact": ("contact", ["cpu_ns_per_atom_step", "step_ratio", "pair_wall_ns", "pair_ratio"]),
     "step_cost": ("step_cost", ["ns_per_atom_step", "ratio_to_plain"]),
+    "callback_mpi": ("callback_mpi", ["us_per_call"]),
 }
 
 
