@@ -169,7 +169,7 @@ def test_two_ranks_share_a_laterally_gathered_suspension_fresh_and_resumed(tmp_p
         assert proc.returncode == 0, proc.stderr[-2000:]
     # LAMMPS prints the per-rank counts after a segment's last chunk (post yes)
     runs = [r for r in log_timings(tmp_path / "skewed" / "log.lammps") if r.per_rank]
-    assert len(runs) == 2 and {r.procs for r in runs} == {2}
+    assert len(runs) == 2 and {r.mpi_tasks for r in runs} == {2}
     for r in runs:  # both segments: fresh (steps 0..200) and resumed (..300)
         ave, hi, lo = r.per_rank["Nlocal"]
         assert lo / hi >= 0.8, f"particles per rank {lo:g} .. {hi:g}"
@@ -178,7 +178,7 @@ def test_two_ranks_share_a_laterally_gathered_suspension_fresh_and_resumed(tmp_p
     import json
 
     meta = json.loads((tmp_path / "skewed" / "run.json").read_text())
-    assert [s["lammps_timer"]["procs"] for s in meta["segments"]] == [2, 2]
+    assert [s["lammps_timer"]["mpi_tasks"] for s in meta["segments"]] == [2, 2]
     assert all(s["lammps_timer"]["nlocal_min_over_max"] >= 0.8 for s in meta["segments"])
 
 

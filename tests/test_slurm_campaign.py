@@ -95,7 +95,7 @@ def test_tiny_campaign_through_the_slurm_profile_with_an_mpi_point(slurm, tmp_pa
         # balance shifts the cut to equal counts); the times are the ranks' wall clocks on a shared machine
         # (a rank without particles would show ~0.01)
         timed = [r for r in log_timings(folder / "log.lammps") if r.sections]
-        assert timed and timed[-1].procs == 2
+        assert timed and timed[-1].mpi_tasks == 2
         last = timed[-1]
         _, most, least = last.per_rank["Nlocal"]
         spread = {k: last.sections[k][0] / last.sections[k][2] for k in ("Pair", "Modify")}

@@ -17,13 +17,14 @@ SECTIONS = ("Pair", "Bond", "Kspace", "Neigh", "Comm", "Output", "Modify", "Othe
 _LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 _NUM = r"([-+0-9.eE]+|nan|inf)"
 _ROW = re.compile(rf"^(\w+)\s*\|\s*{_NUM}?\s*\|\s*{_NUM}\s*\|\s*{_NUM}?\s*\|", re.M)
-_CPU = re.compile(r"^(\S+)% CPU use with", re.M)
+_CPU = re.compile(r"^(\S+)% CPU use with (\d+) MPI tasks x (\d+) OpenMP threads", re.M)
 _HIST = re.compile(rf"^(Nlocal|Nghost|Neighs):\s+{_NUM} ave\s+{_NUM} max\s+{_NUM} min", re.M)
 
 
 @dataclass(frozen=True)
 class RunTiming:
-    """One ``run`` of a log: loop time (s), ranks, steps, atoms; ``sections`` name -> (min, avg, max) s over ranks
+    """One ``run`` of a log: loop time (s), procs (LAMMPS's figure: MPI tasks x OpenMP threads), steps, atoms;
+    ``mpi_tasks`` (None when LAMMPS printed no timer table: a ``post no`` run); ``sections`` name -> (min, avg, max) s over ranks
     (min = max = avg for ``Other``, which LAMMPS gives as an average only); ``per_rank`` Nlocal / Nghost / Neighs
     -> (ave, max, min) over ranks; ``cpu_pct`` the CPU time of the loop over its wall time (rank 0, percent)."""
 
@@ -34,6 +35,7 @@ class RunTiming:
     sections: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     per_rank: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     cpu_pct: float | None = None
+    mpi_tasks: int | None = None
 
 
 def run_timings(text: str) -> list[RunTiming]:
@@ -54,7 +56,7 @@ def run_timings(text: str) -> list[RunTiming]:
                     for h in _HIST.finditer(block)}
         cpu = _CPU.search(block)
         out.append(RunTiming(float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4)), sections,
-                             per_rank, float(cpu.group(1)) if cpu else None))
+                             per_rank, float(cpu.group(1)) if cpu else None, int(cpu.group(2)) if cpu else None))
     return out
 
 
@@ -79,7 +81,7 @@ def balance_summary(runs: list[RunTiming]) -> dict:
             acc = sec.setdefault(name, [0.0, 0.0, 0.0])
             for k in range(3):
                 acc[k] += v[k]
-    out: dict = {"runs": len(runs), "procs": runs[-1].procs, "steps": sum(r.steps for r in runs),
+    out: dict = {"runs": len(runs), "mpi_tasks": runs[-1].mpi_tasks, "steps": sum(r.steps for r in runs),
                  "loop_s": sum(r.loop_s for r in runs), "sections": {k: tuple(v) for k, v in sec.items()}}
     pair = sec.get("Pair")
     out["pair_min_over_max"] = pair[0] / pair[2] if pair and pair[2] > 0 else None
