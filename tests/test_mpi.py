@@ -182,12 +182,40 @@ def test_two_ranks_share_a_laterally_gathered_suspension_fresh_and_resumed(tmp_p
     assert all(s["lammps_timer"]["nlocal_min_over_max"] >= 0.8 for s in meta["segments"])
 
 
+@pytest.mark.mpi
+def test_the_ghost_exchange_gathers_every_ranks_changes_packed_and_by_column(tmp_path):
+    """Dispatcher._allgather_changes on 2 ranks: rank order, every row, small (packed) and large (by column)."""
+    proc = _mpirun([str(Path(__file__)), "exchange", str(tmp_path)])
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert (tmp_path / "exchange.ok").read_text() == "3 7 5000"
+
+
+def _exchange_check(comm, out):
+    import types
+
+    from epd.callback import Dispatcher
+
+    me = types.SimpleNamespace(comm=comm)
+    rank = comm.Get_rank()
+    sizes = []
+    for k, width in ((3, 2), (7, 3), (5000, 3)):  # 5000 x 3 x 8 bytes a rank: above the packed limit
+        rows = np.arange(k * width, dtype=np.int64).reshape(k, width) + 10**6 * rank
+        got = Dispatcher._allgather_changes(me, rows)
+        base = np.arange(k * width, dtype=np.int64).reshape(k, width)
+        np.testing.assert_array_equal(got, np.concatenate([base, base + 10**6]))
+        sizes.append(str(k))
+    if rank == 0:
+        (out / "exchange.ok").write_text(" ".join(sizes))
+
+
 def _main(argv):
     from epd.run import resume_deck, run_deck, world_comm
 
     kind, out = argv[0], Path(argv[1])
     comm = world_comm()
     assert comm is not None and comm.Get_size() == 2
+    if kind == "exchange":
+        return _exchange_check(comm, out)
     if kind.startswith("skewed"):
         deck = _skewed_deck(balance=kind == "skewed")
         run_deck(deck, out, steps=200, progress=False, comm=comm, chunk_steps=100)

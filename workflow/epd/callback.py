@@ -25,7 +25,8 @@ the pairs that see the particle through a ghost only at the next rebuild, so a p
 periodic boundary (or a sub-domain boundary) would keep the old interaction for an unknown number
 of steps. After the handlers ran, the dispatcher finds the local atoms whose type or charge
 changed, gathers their ``(tag, type[, q])`` over all ranks (under MPI one ``Allgather`` of the
-counts and, when anything changed, one ``Allgatherv`` of the packed changes; nothing in serial)
+counts and, when anything changed, one ``Allgatherv`` of the packed changes, or one per column when
+they exceed 32 kB; nothing in serial)
 and writes the new values into every ghost with one of those tags (a ``searchsorted`` on the
 sorted changed tags). A change therefore takes effect for every pair from the very next force
 computation. Charges go to ghosts only when a pair style reads them (``ghost_charge``; the deck
@@ -452,11 +453,19 @@ class Dispatcher:
         total = int(counts.sum())
         if total == 0:
             return packed[:0]
-        counts *= width
         displ = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        out = np.empty((total, width), dtype=np.int64)
-        comm.Allgatherv(np.ascontiguousarray(packed), [out, counts, displ, MPI.INT64_T])
-        return out
+        if total * width * 8 <= _PACKED_BYTES:
+            out = np.empty((total, width), dtype=np.int64)
+            comm.Allgatherv(np.ascontiguousarray(packed), [out, counts * width, displ * width, MPI.INT64_T])
+            return out
+        # large exchanges column by column: MPICH's Allgatherv of one large message is several times slower
+        # than of a few smaller ones here (10,000 changes a rank: ~1-2 ms packed, ~0.3 ms by column)
+        cols = []
+        for c in range(width):
+            col = np.empty(total, dtype=np.int64)
+            comm.Allgatherv(np.ascontiguousarray(packed[:, c]), [col, counts, displ, MPI.INT64_T])
+            cols.append(col)
+        return np.stack(cols, axis=1)
 
     # -- chunk boundaries ---------------------------------------------------------------------
 
@@ -519,6 +528,7 @@ class CallbackError(SimulationError):
 
 
 _LAMMPS_INT = 0  # lammps.constants.LAMMPS_INT
+_PACKED_BYTES = 32768  # up to this size the changes go in one packed Allgatherv, beyond it by column
 
 
 def _mpi_max():
