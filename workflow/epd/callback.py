@@ -459,13 +459,11 @@ class Dispatcher:
             comm.Allgatherv(np.ascontiguousarray(packed), [out, counts * width, displ * width, MPI.INT64_T])
             return out
         # large exchanges column by column: MPICH's Allgatherv of one large message is several times slower
-        # than of a few smaller ones here (10,000 changes a rank: ~1-2 ms packed, ~0.3 ms by column)
-        cols = []
+        # than of a few smaller ones here (10,000 changes a rank: 1-2 ms packed, 0.13-0.3 ms by column)
+        out = np.empty((width, total), dtype=np.int64)  # one contiguous row per column, returned transposed
         for c in range(width):
-            col = np.empty(total, dtype=np.int64)
-            comm.Allgatherv(np.ascontiguousarray(packed[:, c]), [col, counts, displ, MPI.INT64_T])
-            cols.append(col)
-        return np.stack(cols, axis=1)
+            comm.Allgatherv(np.ascontiguousarray(packed[:, c]), [out[c], counts, displ, MPI.INT64_T])
+        return out.T
 
     # -- chunk boundaries ---------------------------------------------------------------------
 
