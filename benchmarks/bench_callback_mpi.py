@@ -8,7 +8,8 @@ only measure oversubscription):
   and type) against the earlier one (a pickled ``allgather`` of the counts and three ``Allgatherv``, tag,
   type and charge), microseconds per call (the slowest rank);
 - ``in a run``: a real 2D deck (the tests' mini deck, split across x) with a handler that re-types a
-  fraction of the particles and, like the electrolysis effect, sets every charge at every call; the
+  fraction of the particles and sets every charge at every call (electrolysis at its worst: the Nernst
+  layer spanning the box); the
   dispatcher's ghost update per call (``CallbackStats.ghost_s``) with the charges in the exchange (what
   a pair style reading q needs) and without (the shipped decks: no pair style reads q).
 
@@ -89,7 +90,7 @@ def _worker_run(comm, n: int, steps: int, out: Path) -> list[dict]:
             if k:
                 idx = rng.choice(ctx.nlocal, k, replace=False)
                 ctx.type[idx] = 3 - ctx.type[idx]
-            ctx.q[:] = 1e-6 * (ctx.step % 7 + 1)  # every charge changes at every call (as electrolysis does)
+            ctx.q[:] = 1e-6 * (ctx.step % 7 + 1)  # every charge changes at every call (worst case)
 
         side = int(np.ceil(np.sqrt(n)))
         deck = mini_deck(n=n, lx=float(side), ly=side + 5.0, spacing=1.0, y0=1.0, jitter=0.05, n_steps=steps,

@@ -31,8 +31,9 @@ and writes the new values into every ghost with one of those tags (a ``searchsor
 sorted changed tags). A change therefore takes effect for every pair from the very next force
 computation. Charges go to ghosts only when a pair style reads them (``ghost_charge``; the deck
 decides, epd.deck.render.pair_reads_charge): the electrophoretic charge that fix efield uses changes
-for every particle at every call (the field changes in time) and would make the exchange all atoms
-each call, while types change only for the particles that cross a state-bin edge. The exchange is
+at every call for every particle inside the growing Nernst layer (in paper_stable 5 % of them at 1 ms,
+17 % at 10 ms, 52 % at 0.1 s), while types change only for the particles that cross a state-bin edge
+(0-1 a call there). The exchange is
 thus proportional to what changed: O(nlocal + nghost) numpy work per callback plus, under MPI, 16
 bytes per changed atom on every rank; ``benchmarks/bench_run.py`` and ``bench_callback_mpi.py``
 measure it. ``fix property/atom`` values are not copied to ghosts (no pair style reads them; a deck
