@@ -145,12 +145,15 @@ def _skewed_deck(balance: bool):
     d["domain"]["size_um"] = [40.0, 16.0]
     d["effects"] = [e for e in d["effects"] if e not in ("brownian", "electrolysis")]
     deck = build_deck(scene_from_dict(d))
-    head, atoms = deck.files[DATA_FILE].split("Atoms # hybrid\n\n")
-    kept = [ln.split() for ln in atoms.splitlines() if ln.strip() and float(ln.split()[2]) < 40.0 / 3]
+    head, rest = deck.files[DATA_FILE].split("Atoms # sphere\n\n")
+    atoms, charges = rest.split("\nCharges\n\n")  # columns: id type diameter density x y z; id q
+    q = {w[0]: w[1] for w in (ln.split() for ln in charges.splitlines() if ln.strip())}
+    kept = [ln.split() for ln in atoms.splitlines() if ln.strip() and float(ln.split()[4]) < 40.0 / 3]
     body = "\n".join(" ".join([str(i + 1), *w[1:]]) for i, w in enumerate(kept)) + "\n"
+    body += "\nCharges\n\n" + "\n".join(f"{i + 1} {q[w[0]]}" for i, w in enumerate(kept)) + "\n"
     head = head.replace("200 atoms", f"{len(kept)} atoms")
     setup = deck.setup if balance else deck.setup.replace("\nfix epd_balance ", "\n# fix epd_balance ")
-    return dataclasses.replace(deck, setup=setup, files={**deck.files, DATA_FILE: head + "Atoms # hybrid\n\n" + body})
+    return dataclasses.replace(deck, setup=setup, files={**deck.files, DATA_FILE: head + "Atoms # sphere\n\n" + body})
 
 
 @pytest.mark.lammps
