@@ -121,6 +121,17 @@ CONFIG_CASES = [
      ["base_scene", "duplicate key 'process'"]),
     ("base-scene-binary", lambda c: c.update(base_scene="binary.yaml"), ["base_scene", "binary"]),
     ("campaign-null", lambda c: c.clear(), ["campaigns.tiny: None", "of type object"]),
+    # the decided-stop rule and the boundary refinement (docs/analysis.md, docs/phase_diagrams.md)
+    ("stop-unknown", lambda c: c.update(stop="bogus"), ["campaigns.tiny.stop: 'bogus'", "one of duration, decided"]),
+    ("stop-in-set", lambda c: c.update(set={"process.stop": "decided"}), ["set.process.stop", "not a campaign key"]),
+    ("refine-axis-not-an-axis", lambda c: c.update(refine={"axes": ["suspension.ph0"], "levels": 1, "by": "state"}),
+     ["refine.axes: 'suspension.ph0'", "axes of the campaign"]),
+    ("refine-levels-zero", lambda c: c.update(refine={"axes": ["suspension.mg_mM"], "levels": 0, "by": "state"}),
+     ["campaigns.tiny.refine.levels: 0", ">= 1"]),
+    ("refine-by-unknown", lambda c: c.update(refine={"axes": ["suspension.mg_mM"], "levels": 1, "by": "bogus"}),
+     ["campaigns.tiny.refine.by: 'bogus'", "one of state, tc_class"]),
+    ("refine-points", lambda c: (_points(c), c.update(refine={"axes": ["suspension.mg_mM"], "levels": 1, "by": "state"})),
+     ["refine: 'points'", "a campaign of axes"]),
 ]
 
 

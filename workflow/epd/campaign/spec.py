@@ -399,9 +399,9 @@ def _load(name: str, spec: dict, workdir: Path, validate_scenes: bool, also: tup
     base = _read_yaml(base_path)
     _absolute_zeta(base, base_path.parent)
     combos, labels, own_seeds = _combinations(spec)
-    for key in list(spec.get("set", {})) + [k for c in combos for k in c]:
+    for where, key in [("set", k) for k in spec.get("set", {})] + [("axes", k) for c in combos for k in c]:
         if key in RESERVED_KEYS:
-            raise InputError(f"axes.{key}", key, "not a campaign key (seeds and preset have their own keys, as has stop)")
+            raise InputError(f"{where}.{key}", key, "not a campaign key (seeds and preset have their own keys, as has stop)")
     _check_set_once(spec, combos)
     stop = spec.get("stop", "duration")
     if stop not in STOP_RULES:
