@@ -46,7 +46,8 @@ def run(args: list[str], out: Path, np_: int) -> dict:
     seg = json.loads((out / "run.json").read_text())["segments"][-1]
     timer = seg.get("lammps_timer") or {}
     return {"end_to_end_s": wall, "loop_s": seg["wall_time_s"], "atom_steps_per_s": seg["atom_steps_per_s"],
-            "pair_min_over_max": timer.get("pair_min_over_max"), "nlocal_min_over_max": timer.get("nlocal_min_over_max")}
+            "pair_min_over_max": timer.get("pair_min_over_max"), "nlocal_min_over_max": timer.get("nlocal_min_over_max"),
+            "cpu_pct": timer.get("cpu_pct")}
 
 
 def deposit_data(data: str, gap_nm: float) -> str:
@@ -116,7 +117,7 @@ def main(argv=None):
                                     if key == "loop_s":
                                         b.update(atom_steps_per_s=r["atom_steps_per_s"],
                                                  pair_min_over_max=r["pair_min_over_max"],
-                                                 nlocal_min_over_max=r["nlocal_min_over_max"])
+                                                 nlocal_min_over_max=r["nlocal_min_over_max"], cpu_pct=r["cpu_pct"])
                     rows.append({"N": n, "state": state, "case": cb, "steps": steps, "repeats": repeats,
                                  "loop_1rank_atom_steps_per_s": best[1]["atom_steps_per_s"],
                                  "loop_2ranks_atom_steps_per_s": best[2]["atom_steps_per_s"],
@@ -125,10 +126,12 @@ def main(argv=None):
                                  "end_to_end_2ranks_s": best[2]["end_to_end_s"],
                                  "end_to_end_speedup": best[1]["end_to_end_s"] / best[2]["end_to_end_s"],
                                  "pair_min_over_max_2ranks": best[2]["pair_min_over_max"],
-                                 "nlocal_min_over_max_2ranks": best[2]["nlocal_min_over_max"]})
+                                 "nlocal_min_over_max_2ranks": best[2]["nlocal_min_over_max"],
+                                 "cpu_pct_1rank": best[1]["cpu_pct"], "cpu_pct_2ranks": best[2]["cpu_pct"]})
     C.finish(args.out, "mpi", rows, ["N", "state", "case", "steps", "loop_1rank_atom_steps_per_s", "loop_speedup",
                                      "end_to_end_1rank_s", "end_to_end_2ranks_s", "end_to_end_speedup",
-                                     "pair_min_over_max_2ranks", "nlocal_min_over_max_2ranks"],
+                                     "pair_min_over_max_2ranks", "nlocal_min_over_max_2ranks", "cpu_pct_1rank",
+                                     "cpu_pct_2ranks"],
              "1 vs 2 MPI ranks (epd run --np K)")
     fig, ax, path = C.figure(args.out, "mpi")
     labels = [f"N={r['N']} {r['state']}\n{r['case']}" for r in rows]

@@ -70,7 +70,8 @@ def balance_summary(runs: list[RunTiming]) -> dict:
     LAMMPS prints the table only for a ``run ... post yes``: the run driver's last chunk of each segment.
 
     ``pair_min_over_max``: the least busy rank's pair time over the busiest one's (1 = even, 0 = one rank
-    idle); ``nlocal_min_over_max``: the same for the local particles of the last run.
+    idle); ``nlocal_min_over_max``: the same for the local particles of the last run; ``cpu_pct``: the last
+    run's CPU time over its wall time on rank 0 (below 100 when the rank had to share its core).
     """
     runs = [r for r in runs if r.steps > 0 and r.sections]
     if not runs:
@@ -81,7 +82,7 @@ def balance_summary(runs: list[RunTiming]) -> dict:
             acc = sec.setdefault(name, [0.0, 0.0, 0.0])
             for k in range(3):
                 acc[k] += v[k]
-    out: dict = {"runs": len(runs), "mpi_tasks": runs[-1].mpi_tasks, "steps": sum(r.steps for r in runs),
+    out: dict = {"runs": len(runs), "mpi_tasks": runs[-1].mpi_tasks, "cpu_pct": runs[-1].cpu_pct, "steps": sum(r.steps for r in runs),
                  "loop_s": sum(r.loop_s for r in runs), "sections": {k: tuple(v) for k, v in sec.items()}}
     pair = sec.get("Pair")
     out["pair_min_over_max"] = pair[0] / pair[2] if pair and pair[2] > 0 else None
