@@ -51,21 +51,33 @@ def run(args: list[str], out: Path, np_: int) -> dict:
 
 
 def deposit_data(data: str, gap_nm: float) -> str:
-    """The deck's data file with every particle moved into a hexagonal layer on the cathode (2D)."""
-    head, body = data.split("Atoms # hybrid\n\n")
+    """The deck's data file with every particle moved into a hexagonal layer on the cathode (2D).
+
+    Reads either data layout of epd decks: ``Atoms # hybrid`` (id type x y z diameter density q) or
+    ``Atoms # sphere`` (id type diameter density x y z, then a ``Charges`` section, kept as is).
+    """
+    sphere = "Atoms # sphere\n\n" in data
+    marker = "Atoms # sphere\n\n" if sphere else "Atoms # hybrid\n\n"
+    head, body = data.split(marker)
+    tail = ""
+    if sphere:
+        body, charges = body.split("\nCharges\n\n")
+        tail = "\nCharges\n\n" + charges
+    ix, idiam = (4, 2) if sphere else (2, 5)
     rows = [ln.split() for ln in body.splitlines() if ln.strip()]
     xlo, xhi = (float(v) for v in next(ln for ln in head.splitlines() if ln.endswith("xlo xhi")).split()[:2])
-    diam = max(float(r[5]) for r in rows)
+    diam = max(float(r[idiam]) for r in rows)
     d = diam + gap_nm * 1e-3  # centre spacing (um)
     per_row = int((xhi - xlo) // d)
     dx = (xhi - xlo) / per_row
     out = []
     for i, r in enumerate(rows):
         row, col = divmod(i, per_row)
-        x = xlo + (col + 0.5 * (row % 2) + 0.25) * dx
-        y = diam / 2 + gap_nm * 1e-3 + row * d * math.sqrt(3) / 2
-        out.append(" ".join([r[0], r[1], f"{x:.10g}", f"{y:.10g}", *r[4:]]))
-    return head + "Atoms # hybrid\n\n" + "\n".join(out) + "\n"
+        r = list(r)
+        r[ix] = f"{xlo + (col + 0.5 * (row % 2) + 0.25) * dx:.10g}"
+        r[ix + 1] = f"{diam / 2 + gap_nm * 1e-3 + row * d * math.sqrt(3) / 2:.10g}"
+        out.append(" ".join(r))
+    return head + marker + "\n".join(out) + "\n" + tail
 
 
 def deposited_run(scene_file: Path, folder: Path, gap_nm: float) -> Path:
