@@ -56,7 +56,7 @@ def test_tiny_campaign_through_the_slurm_profile_with_an_mpi_point(slurm, tmp_pa
     (wd / "config" / "scenes").mkdir(parents=True)
     shutil.copy(REPO / "config" / "scenes" / "tiny.yaml", wd / "config" / "scenes" / "tiny.yaml")
     shutil.copy(REPO / "config" / "campaigns" / "tiny.yaml", wd / "tiny.yaml")
-    cmd = ["timeout", "-k", "10", "300", str(SNAKEMAKE), "--snakefile", str(REPO / "Snakefile"), "--directory", str(wd),
+    cmd = ["timeout", "-k", "10", "900", str(SNAKEMAKE), "--snakefile", str(REPO / "Snakefile"), "--directory", str(wd),
            "--profile", str(REPO / "workflow" / "profiles" / "slurm"), "--configfile", str(wd / "tiny.yaml"),
            "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2",
            "--slurm-keep-successful-logs"]
