@@ -10,6 +10,7 @@ from snakemake.utils import validate
 from epd.campaign import load_campaign, point_id, read_table, write_table
 from epd.campaign.table import rows
 from epd.errors import InputError
+from epd.scene import scene_from_dict
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG_SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
@@ -93,7 +94,10 @@ def test_table_of_points_has_the_label_and_empty_cells_for_unset_keys(tmp_path):
         ana = tmp_path / "results/campaigns/fig3/analysis" / p.id / "seed1_np1"
         run.mkdir(parents=True)
         ana.mkdir(parents=True)
-        (run / "run.json").write_text(json.dumps({"mpi_ranks": 1, "simulated_time_s": 0.002, "wall_time_s": 1.0}))
+        # the resolved scene: the table predicts t_c from it where the run did not coagulate
+        scene = scene_from_dict(p.run_scene(1)).to_dict()
+        (run / "run.json").write_text(json.dumps({"mpi_ranks": 1, "simulated_time_s": 0.002, "wall_time_s": 1.0,
+                                                  "scene": scene}))
         (ana / "analysis.json").write_text(json.dumps({"final": {"state": p.label, "deposit_count": 0},
                                                        "t_c_s": None}))
     rs = rows(man, tmp_path)

@@ -86,7 +86,8 @@ def test_aggregate_table_has_one_row_per_run_from_the_runs(done):
     rows = read_table(done / "results/campaigns/tiny/table.csv")
     assert len(rows) == 8
     assert list(rows[0]) == ["point", *axes, "seed", "mpi_ranks", "state", "t_c_s", "t_c_source", "t_c_class",
-                             "packing_density", "psi6", "deposit_count", "simulated_time_s", "wall_time_s", "run"]
+                             "packing_density", "psi6", "deposit_count", "simulated_time_s", "stopped_at_s", "wall_time_s",
+                             "run"]
     assert {(r["point"], r["seed"]) for r in rows} == {(p.id, s) for p in camp.points for s in (1, 2)}
     for r in rows:
         p = camp.point(r["point"])

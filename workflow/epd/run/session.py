@@ -54,7 +54,8 @@ def _verified_restart(folder: RunFolder, record: dict) -> tuple[int, Path]:
 def verify_deck_files(folder: Path, record: dict, deck=None) -> None:
     """Refuse to resume a folder whose deck files (in.lammps, tables, data file, scene.yaml) are not the ones the
     run wrote (their sha256 in run.json ``file_sha256``) or, given ``deck``, not the ones it builds now (what
-    ``epd run --resume`` checks with the deck the installed epd builds from scene.yaml).
+    ``epd run --resume`` checks with the deck the installed epd builds from scene.yaml: there, files with a recorded
+    sha256 are checked by it alone, and in.lammps and unrecorded files must equal the rebuilt ones).
 
     LAMMPS reads the tables and the data file from the folder, so an edited table would be run silently."""
     where = short(str(folder))
@@ -69,7 +70,11 @@ def verify_deck_files(folder: Path, record: dict, deck=None) -> None:
         if name in recorded and sha256_file(path) != recorded[name]:
             raise UserError(f"--resume {where}: {name} changed since the run wrote it (its sha256 differs from the "
                             f"one in {RUN_JSON} file_sha256): restore it, or {new_run}")
+    # a file verified by its recorded hash is the run's own (a benchmark's prepared data file, say); the deck
+    # text is always compared, since the resume runs the commands the installed epd builds
     for name in names:
+        if name in recorded and name != DECK_FILE:
+            continue
         if name in expected and (folder / name).read_bytes() != expected[name].encode():
             raise UserError(f"--resume {where}: {name} differs from the one the installed epd builds from "
                             f"{SCENE_FILE} (the code or the table cache changed since the run); {new_run}")
