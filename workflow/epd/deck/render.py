@@ -212,7 +212,8 @@ def _decomposition(ctx) -> tuple[str, list[str]]:
     stop = v("balance_stop", BALANCE_STOP, "the shift stops at this max/mean")
     lines = [f"# ranks cut across the field only (grid {grid}: no cut along y, the drift direction); the cuts",
              f"# shift along {' and '.join(dims)} to equal particle counts at each run's setup (also after read_restart)",
-             f"# and every {BALANCE_EVERY} steps when max/mean > {BALANCE_THRESHOLD:g}; on one rank both do nothing",
+             f"# and every {BALANCE_EVERY} steps when max/mean > {BALANCE_THRESHOLD:g}; on one rank no cut moves, yet the",
+             "# trajectory is another than without this fix (another realisation of the noise, not of the physics)",
              f"fix epd_balance all balance {every} {thresh} shift {dims} {iters} {stop}"]
     return f"processors {grid}", lines
 
