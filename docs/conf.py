@@ -70,6 +70,9 @@ nitpick_ignore_regex = [
     (r"py:class", r"(Path|Iterable|Iterator|Sequence|Mapping|MutableMapping|Callable|Any|Literal|Self|TextIO|IO"
                   r"|Generator|float|int|str|bool|dict|list|tuple|set|frozenset|bytes|object|None|type|optional"
                   r"|callable|array|array_like|array-like|scalar|sequence|mapping|iterable|path|file|default)"),
+    # builtin generics of dataclass fields, which numpydoc splits at the comma (dict[str, tuple[...]])
+    (r"py:class", r"(dict|list|tuple|set|frozenset|type)\[.*"),
+    (r"py:class", r".*\]+"),
 ]
 
 linkcheck_ignore = [r"https?://.*"]  # only internal links are checked: no network here
