@@ -267,22 +267,23 @@ def _guarded(item) -> bool:
     return not any(item.get_closest_marker(m) for m in HEAVY)
 
 
-@pytest.hookimpl(wrapper=True)
-def pytest_runtest_setup(item):
+def _guard_phase(item):
+    """The body of the set-up and call wrappers: the guard watches ``item`` while the phase runs."""
     _active["item"] = item if _guarded(item) else None
     try:
         return (yield)
     finally:
         _active["item"] = None
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_setup(item):
+    return (yield from _guard_phase(item))
 
 
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_call(item):
-    _active["item"] = item if _guarded(item) else None
-    try:
-        return (yield)
-    finally:
-        _active["item"] = None
+    return (yield from _guard_phase(item))
 
 
 @pytest.hookimpl(wrapper=True)

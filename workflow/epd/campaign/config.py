@@ -59,27 +59,21 @@ def _path(parts) -> str:
     return out or "config"
 
 
+# JSON-Schema keywords whose failure reads as a bound on the value ("{}" is the schema's number or pattern)
+_BOUND_WORDS = {"minimum": ">= {}", "maximum": "<= {}", "minItems": "at least {} item(s)",
+                "maxItems": "at most {} item(s)", "minProperties": "at least {} key(s)",
+                "maxProperties": "at most {} key(s)", "pattern": "a string matching {}"}
+
+
 def _allowed(err) -> str:
     """What the schema allows where ``err`` failed, in the words of epd's other errors."""
     v, arg, schema = err.validator, err.validator_value, err.schema
-    if v == "minimum":
-        text = f">= {arg}"
-    elif v == "maximum":
-        text = f"<= {arg}"
-    elif v == "minItems":
-        text = f"at least {arg} item(s)"
-    elif v == "maxItems":
-        text = f"at most {arg} item(s)"
-    elif v == "minProperties":
-        text = f"at least {arg} key(s)"
-    elif v == "maxProperties":
-        text = f"at most {arg} key(s)"
+    if v in _BOUND_WORDS:
+        text = _BOUND_WORDS[v].format(arg)
     elif v == "type":
         text = f"of type {arg if isinstance(arg, str) else ' or '.join(arg)}"
     elif v == "enum":
         text = "one of " + ", ".join(map(str, arg))
-    elif v == "pattern":
-        text = f"a string matching {arg}"
     elif v == "additionalProperties":
         known = sorted(schema.get("properties") or {})
         text = "known keys only" + (f" ({', '.join(known)})" if known else "")
